@@ -188,8 +188,19 @@ struct ContactLaw {
   const std::uint8_t* mirror_planes;   // per node: kFixX/Y/Z of those planes
   // Per slave node, written only by its own slot (distinct nodes: no race).
   double* pressed;                     // m, the penetration the penalty acts on
+  double* penetration;                 // m, its geometric penetration then
   long* pressed_cycle;                 // the last cycle it was in contact
 };
+
+// A slave in contact last cycle keeps its pair while it stays within
+// this multiple of last cycle's penetration, even past the face's depth
+// limit: the limit is half the master element's current depth, and a target
+// element crushed under the nose gets thinner than the penalty's
+// penetration, which would let the nose slip through the layer (measured:
+// EROSION_OFF at 1000 m/s, h = 1 mm, lost the nose at 11 mm and flew on at
+// 386 m/s). A penetration cannot double in one step of a penalty spring
+// with ω Δt < 1, so a pair held this way is the same contact continuing.
+constexpr double kContinuingReach = 2.0;
 
 // Normal penalty and regularised Coulomb friction of one slave against the
 // face it penetrates, velocities v_{n−1/2}.
@@ -237,6 +248,7 @@ void pair_force(const NodeArrays& nd, int slave, const Projection& proj, const C
   const bool continuing = law.pressed_cycle[slave] == law.cycle - 1;
   const double pressed = std::min(pair.penetration, (continuing ? law.pressed[slave] : 0.0) + 2.0 * closing);
   law.pressed[slave] = pressed;
+  law.penetration[slave] = pair.penetration;
   law.pressed_cycle[slave] = law.cycle;
   const double normal = stiffness * pressed;
   double f[3] = {normal * n[0], normal * n[1], normal * n[2]};
@@ -272,6 +284,8 @@ void find_pair(const NodeArrays& nd, int slave, const SurfaceFaces& masters, con
     if (!(cell >= -1.0 && cell <= static_cast<double>(c.dims[d]))) return;  // outside, or not a number
     index[d] = static_cast<long>(cell);
   }
+  const bool continuing = law.pressed_cycle[slave] == law.cycle - 1;
+  const double reach = continuing ? kContinuingReach * law.penetration[slave] : 0.0;
   double best = std::numeric_limits<double>::infinity();
   double normal_sum[3] = {0, 0, 0};
   Projection best_projection;
@@ -282,7 +296,7 @@ void find_pair(const NodeArrays& nd, int slave, const SurfaceFaces& masters, con
         const long cell = (k * c.dims[1] + j) * c.dims[0] + i;
         for (int s = c.cell_start[cell]; s < c.cell_start[cell + 1]; ++s) {
           const int candidate = c.cell_faces[s];
-          const double depth = c.depth[candidate];
+          const double depth = std::max(c.depth[candidate], reach);
           bool inside = true;
           for (int d = 0; d < 3; ++d)
             inside = inside && p[d] >= c.lo[3 * candidate + d] - depth && p[d] <= c.hi[3 * candidate + d] + depth;
@@ -377,6 +391,7 @@ PenetrationContact::PenetrationContact(const Domain& domain, int projectile_body
       if (planes[n] & bit) mirror_multiple_[n] *= 2.0;
   }
   pressed_.assign(nodes, 0.0);
+  penetration_.assign(nodes, 0.0);
   pressed_cycle_.assign(nodes, -2);
   force_x_.assign(nodes, 0.0);
   force_y_.assign(nodes, 0.0);
@@ -509,7 +524,8 @@ void PenetrationContact::add_forces(Domain& domain, double dt) {
   const ContactLaw law{stiffness_scale_, friction_,          stiffness_dt_,
                        previous_dt_ > 0.0 ? previous_dt_ : dt, cycle_,
                        mirror_multiple_.data(),            mirror_planes_.data(),
-                       pressed_.data(),                    pressed_cycle_.data()};
+                       pressed_.data(),                    penetration_.data(),
+                       pressed_cycle_.data()};
   find_pairs(nd, projectile_slaves_, target_, target_candidates_, law, parallel_threshold_, projectile_pairs_);
   find_pairs(nd, target_slaves_, projectile_, projectile_candidates_, law, parallel_threshold_, target_pairs_);
 

@@ -179,9 +179,9 @@ class PenetrationContact : public ContactInterface {
   // mass times this (a quarter model's x = 0 node holds half of it).
   std::vector<double> mirror_multiple_;
   std::vector<std::uint8_t> mirror_planes_;  // per node: kFixX/Y/Z of the mirror planes it lies on
-  // Per slave node: the penetration the penalty acts on and the last cycle
-  // it was in contact (see pair_force).
-  std::vector<double> pressed_;
+  // Per slave node: the penetration the penalty acts on, the geometric one
+  // and the last cycle it was in contact (see pair_force and find_pair).
+  std::vector<double> pressed_, penetration_;
   std::vector<long> pressed_cycle_;
   long cycle_ = 0;
   std::vector<std::uint8_t> touched_flag_;

@@ -66,6 +66,31 @@ inline double stress_power_density(const double* s, const double* d) {
   return s[0] * d[0] + s[1] * d[1] + s[2] * d[2] + 2.0 * (s[3] * d[3] + s[4] * d[4] + s[5] * d[5]);
 }
 
+// The viscous hourglass force acts on v_{n+1/2} and sets v_{n+3/2}: a
+// forward-Euler damping, stable while Δt λ < 2 with λ the largest
+// eigenvalue of M⁻¹C, C = c_hg Σ_a γ_a γ_aᵀ. Over the element's own mass
+// share (m/8 per node, which bounds the assembled λ from above) λ is
+// c_hg/(m/8) times the largest eigenvalue of the Gram matrix γ_a·γ_b,
+// bounded here by its largest absolute row sum. On a regular element the
+// γ_a are orthogonal with |γ_a|² = 8, giving λ Δt = 8 QH c Δt / h ≈ 0.7 at
+// the element's own step: no limit. On a folded element |γ_a| grows
+// without bound: a crushed element under the nose of an EROSION_OFF shot
+// at 1000 m/s (h = 1 mm) made λ Δt > 2 and blew up.
+inline double hourglass_gram_bound(const double (&gamma)[4][8]) {
+  double gram[4][4];
+  for (int a = 0; a < 4; ++a)
+    for (int b = a; b < 4; ++b) {
+      double dot = 0.0;
+      for (int i = 0; i < 8; ++i) dot += gamma[a][i] * gamma[b][i];
+      gram[a][b] = gram[b][a] = dot;
+    }
+  double largest = 0.0;
+  for (int a = 0; a < 4; ++a)
+    largest = std::max(largest, std::abs(gram[a][0]) + std::abs(gram[a][1]) + std::abs(gram[a][2]) +
+                                    std::abs(gram[a][3]));
+  return largest;
+}
+
 }  // namespace element_detail
 
 // dt: the step from the previous to the current positions (Δt_{n+1/2}).
@@ -143,8 +168,7 @@ ElementPassResult calc_stress_and_force_for_elems(Domain& domain, const Part& pa
                              (0.5 * (stress_power_density(old_stress, kin.d) +
                                      stress_power_density(state.stress, kin.d)) -
                               q * trace);
-    el.stable_dt[e] = length / (q_rate + std::sqrt(q_rate * q_rate + c * c));
-    min_dt = std::min(min_dt, el.stable_dt[e]);
+    double stable_dt = length / (q_rate + std::sqrt(q_rate * q_rate + c * c));
 
     // Corner forces f_I = −(σ − q 1)·B_I.
     const double* s = state.stress;
@@ -161,9 +185,9 @@ ElementPassResult calc_stress_and_force_for_elems(Domain& domain, const Part& pa
     const double inv_volume = 1.0 / volume;
     const double rho = point.density;
     const double cube_root = std::cbrt(volume);
-    const double viscous = controls.hourglass_coefficient * rho * c * cube_root * cube_root / 4.0;
+    double viscous = controls.hourglass_coefficient * rho * c * cube_root * cube_root / 4.0;
     const double stiffness = controls.hourglass_coefficient * rho * c * c * cube_root / 4.0;
-    double hourglass_power = 0.0;
+    double gamma[4][8];
     for (int a = 0; a < 4; ++a) {
       const double* h = kHourglassBase[a];
       double hx = 0.0, hy = 0.0, hz = 0.0;
@@ -172,13 +196,25 @@ ElementPassResult calc_stress_and_force_for_elems(Domain& domain, const Part& pa
         hy += h[i] * now.y[i];
         hz += h[i] * now.z[i];
       }
-      double gamma[8];
+      for (int i = 0; i < 8; ++i)
+        gamma[a][i] = h[i] - inv_volume * (hx * grad.bx[i] + hy * grad.by[i] + hz * grad.bz[i]);
+    }
+    // A folded element keeps the step: its hourglass viscosity is capped at
+    // λ Δt = 1 for its own step (the global step is at most 0.9 of it), which
+    // leaves the damping of every sound element untouched.
+    if (!stiffness_form) {
+      const double largest = hourglass_gram_bound(gamma);
+      if (largest > 0.0) viscous = std::min(viscous, (el.mass[e] / 8.0) / (largest * stable_dt));
+    }
+    el.stable_dt[e] = stable_dt;
+    min_dt = std::min(min_dt, stable_dt);
+    double hourglass_power = 0.0;
+    for (int a = 0; a < 4; ++a) {
       double qx = 0.0, qy = 0.0, qz = 0.0;
       for (int i = 0; i < 8; ++i) {
-        gamma[i] = h[i] - inv_volume * (hx * grad.bx[i] + hy * grad.by[i] + hz * grad.bz[i]);
-        qx += vx[i] * gamma[i];
-        qy += vy[i] * gamma[i];
-        qz += vz[i] * gamma[i];
+        qx += vx[i] * gamma[a][i];
+        qy += vy[i] * gamma[a][i];
+        qz += vz[i] * gamma[a][i];
       }
       double gx, gy, gz;
       if (stiffness_form) {
@@ -195,9 +231,9 @@ ElementPassResult calc_stress_and_force_for_elems(Domain& domain, const Part& pa
         gz = -viscous * qz;
       }
       for (int i = 0; i < 8; ++i) {
-        fx[i] += gx * gamma[i];
-        fy[i] += gy * gamma[i];
-        fz[i] += gz * gamma[i];
+        fx[i] += gx * gamma[a][i];
+        fy[i] += gy * gamma[a][i];
+        fz[i] += gz * gamma[a][i];
       }
       hourglass_power -= gx * qx + gy * qy + gz * qz;
     }
