@@ -109,6 +109,44 @@ DropResult drop_block(double friction) {
   return r;
 }
 
+// The projectile block driven down into a target whose top layer of
+// elements is thin (0.2 mm over 1 mm: a crushed layer), 5 µm per call.
+// Returns the number of projectile nodes in contact after each call.
+std::vector<std::size_t> drive_into_thin_layer(double start_depth, int calls) {
+  const double step = 5e-6, dt = 1e-8;
+  Mesh projectile = make_box_mesh(uniform_axis(0.5e-3, 1.5e-3, 2), uniform_axis(0.5e-3, 1.5e-3, 2),
+                                  uniform_axis(-start_depth, 1e-3 - start_depth, 2));
+  Mesh target = make_box_mesh(uniform_axis(0.0, 2e-3, 4), uniform_axis(0.0, 2e-3, 4), {-1.2e-3, -0.2e-3, 0.0});
+  Domain domain;
+  assemble_domain(domain,
+                  {BodyMesh{projectile, testing::elastic_steel(), BodyRole::projectile, -step / dt},
+                   BodyMesh{target, testing::elastic_steel(), BodyRole::target, 0.0}},
+                  false);
+  PenetrationContact contact(domain, 0, 1, 0.0);
+  const Body& body = domain.bodies[0];
+  std::vector<std::size_t> pairs;
+  for (int call = 0; call < calls; ++call) {
+    contact.add_forces(domain, dt);
+    contact.book_work(domain, dt);
+    pairs.push_back(contact.stats().projectile_pairs);
+    for (std::size_t n = body.first_node; n < body.last_node; ++n) domain.nodes.z[n] -= step;
+  }
+  return pairs;
+}
+
+TEST(ContactContinuity, NodePressedDeeperThanAThinLayerKeepsItsFace) {
+  // Half the top layer's depth is 0.1 mm: the depth limit of a new pair.
+  // The bottom face's 9 nodes, pressed in steadily from 0 to 0.195 mm, stay
+  // in contact all the way (each step adds 5 µm to a penetration of at
+  // least 5 µm, well inside the continuing reach of twice the last one).
+  const std::vector<std::size_t> pressed = drive_into_thin_layer(0.0, 40);
+  for (std::size_t call = 1; call < pressed.size(); ++call)
+    EXPECT_EQ(pressed[call], 9u) << "at " << 5.0 * call << " um";
+  // A block that starts 0.15 mm inside is a new overlap beyond the limit
+  // (nearer the layer's far side): no pair.
+  EXPECT_EQ(drive_into_thin_layer(0.15e-3, 1)[0], 0u);
+}
+
 TEST(ContactImpact, BlockOnBlockConservesMomentumAndBoundsPenetration) {
   const DropResult r = drop_block(0.3);
   ASSERT_GT(r.cycles_in_contact, 3);  // the blocks did meet
