@@ -29,7 +29,10 @@
 // always caught by one of its two faces) or when the penetration exceeds half
 // the depth of the master element behind the face (volume / face area): a
 // node that deep is nearer the element's far side, and pushing it out through
-// the near face would snag nodes approaching from the other side. Among the
+// the near face would snag nodes approaching from the other side. A node in
+// contact last cycle may go to twice last cycle's penetration past that
+// limit: a layer crushed under the nose thins below the penalty's own
+// penetration, and the pair is the same contact continuing. Among the
 // faces a node projects onto, the nearest (by |gap|) decides: a node lying on
 // one face and "behind" a neighbouring side face is on the surface.
 //
