@@ -72,8 +72,8 @@ inline double stress_power_density(const double* s, const double* d) {
 // share (m/8 per node, which bounds the assembled λ from above) λ is
 // c_hg/(m/8) times the largest eigenvalue of the Gram matrix γ_a·γ_b,
 // bounded here by its largest absolute row sum. On a regular element the
-// γ_a are orthogonal with |γ_a|² = 8, giving λ Δt = 8 QH c Δt / h ≈ 0.7 at
-// the element's own step: no limit. On a folded element |γ_a| grows
+// γ_a are orthogonal with |γ_a|² = 8, giving λ = 16 QH c / h, so λ Δt ≤ 1.6
+// at the element's own step h/c: inside the limit. On a folded element |γ_a| grows
 // without bound: a crushed element under the nose of an EROSION_OFF shot
 // at 1000 m/s (h = 1 mm) made λ Δt > 2 and blew up.
 inline double hourglass_gram_bound(const double (&gamma)[4][8]) {
@@ -200,11 +200,12 @@ ElementPassResult calc_stress_and_force_for_elems(Domain& domain, const Part& pa
         gamma[a][i] = h[i] - inv_volume * (hx * grad.bx[i] + hy * grad.by[i] + hz * grad.bz[i]);
     }
     // A folded element keeps the step: its hourglass viscosity is capped at
-    // λ Δt = 1 for its own step (the global step is at most 0.9 of it), which
-    // leaves the damping of every sound element untouched.
+    // λ Δt = 2 for its own step (the global step is at most 0.9 of it, so
+    // λ Δt ≤ 1.8 there), which leaves every sound element's damping as FB
+    // wrote it (λ Δt ≤ 1.6).
     if (!stiffness_form) {
       const double largest = hourglass_gram_bound(gamma);
-      if (largest > 0.0) viscous = std::min(viscous, (el.mass[e] / 8.0) / (largest * stable_dt));
+      if (largest > 0.0) viscous = std::min(viscous, 2.0 * (el.mass[e] / 8.0) / (largest * stable_dt));
     }
     el.stable_dt[e] = stable_dt;
     min_dt = std::min(min_dt, stable_dt);

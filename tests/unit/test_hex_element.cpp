@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <limits>
 #include <random>
 
 #include "fem/element_kernels.hpp"
@@ -191,67 +190,29 @@ TEST(HexPatch, RigidRotationGivesZeroStrainAndObjectiveStress) {
   EXPECT_NEAR(d.elements.volume[0], 1e-9, 1e-21);
 }
 
-// Leapfrog of one free element on its own forces (8 nodes of m/8 each) at
-// 0.9 of the step the element pass reports; returns the largest nodal speed
-// seen over `steps` divided by the first one.
-double free_element_speed_growth(Domain& d, int steps) {
-  const auto& material = std::get<ElasticMaterial>(d.parts[0].material);
-  const double node_mass = d.elements.mass[0] / 8.0;
-  auto largest_speed = [&] {
-    double v = 0.0;
-    for (int i = 0; i < 8; ++i)
-      v = std::max(v, std::sqrt(d.nodes.vx[i] * d.nodes.vx[i] + d.nodes.vy[i] * d.nodes.vy[i] +
-                                d.nodes.vz[i] * d.nodes.vz[i]));
-    return v;
-  };
-  const double first = largest_speed();
-  double worst = first;
-  double dt = calc_stress_and_force_for_elems(d, d.parts[0], material, 1e-12).min_stable_dt * 0.9;
-  for (int s = 0; s < steps; ++s) {
-    for (int i = 0; i < 8; ++i) {
-      d.nodes.x[i] += dt * d.nodes.vx[i];
-      d.nodes.y[i] += dt * d.nodes.vy[i];
-      d.nodes.z[i] += dt * d.nodes.vz[i];
-    }
-    const ElementPassResult pass = calc_stress_and_force_for_elems(d, d.parts[0], material, dt);
-    if (pass.first_bad_element != std::numeric_limits<long>::max()) break;  // inverted: no more to test
-    for (int i = 0; i < 8; ++i) {
-      d.nodes.vx[i] += dt * d.elements.corner_fx[i] / node_mass;
-      d.nodes.vy[i] += dt * d.elements.corner_fy[i] / node_mass;
-      d.nodes.vz[i] += dt * d.elements.corner_fz[i] / node_mass;
-    }
-    worst = std::max(worst, largest_speed());
-    dt = 0.9 * pass.min_stable_dt;
-  }
-  return worst / first;
-}
-
-TEST(HexHourglass, FoldedElementStaysStableAtItsOwnStep) {
-  // A 1 mm cube whose top corner 6 is pushed down through the bottom plane
-  // (the shape of the crushed element found under the nose of an
-  // EROSION_OFF shot at 1000 m/s), moving in the ξη hourglass mode. Its
-  // volume stays positive, but |γ_a| is several times that of a cube, so
-  // the lagged viscous force at the uncapped coefficient overshoots every
-  // step and the mode grows without bound. Stable means no node ever moves
-  // faster than the initial mode: energy only leaves the element (viscous
-  // hourglass and bulk viscosity dissipate; the elastic stress stores).
+TEST(HexHourglass, ViscousFormOnARegularElementIsFlanaganBelytschkos) {
+  // The cap on the viscous coefficient (folded elements, see
+  // element_kernels.hpp) must leave a sound element as FB wrote it: a 1 mm
+  // cube moving in the ξη mode at u = 10 m/s (v_z = u h_0, so q_0 = 8u and
+  // the other modes are zero) dissipates QH ρ c a²/4 · (8u)² per second.
+  const double a = 1e-3, rho = 2400.0, young = 3e10, poisson = 0.2, u = 10.0;
   const double corners[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                                {0, 0, 1}, {1, 0, 1}, {1, 1, -0.4}, {0, 1, 1}};
+                                {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
   HexCoordinates c;
   for (int i = 0; i < 8; ++i) {
-    c.x[i] = 1e-3 * corners[i][0];
-    c.y[i] = 1e-3 * corners[i][1];
-    c.z[i] = 1e-3 * corners[i][2];
+    c.x[i] = a * corners[i][0];
+    c.y[i] = a * corners[i][1];
+    c.z[i] = a * corners[i][2];
   }
-  HexGradient g;
-  hex_volume_gradient(c, g);
-  ASSERT_GT(hex_volume(c, g), 0.0);
-  Domain d = single_element_domain(c, ElasticMaterial{2400.0, 3e10, 0.2});
-  for (int i = 0; i < 8; ++i) d.nodes.vz[i] = 10.0 * kHourglassBase[0][i];
-  // Energy conservation bounds the speed by sqrt(8) × the initial one (all
-  // the kinetic energy in one node); an unstable mode passes that within a
-  // few dozen steps.
-  EXPECT_LT(free_element_speed_growth(d, 2000), std::sqrt(8.0));
+  Domain d = single_element_domain(c, ElasticMaterial{rho, young, poisson});
+  for (int i = 0; i < 8; ++i) d.nodes.vz[i] = u * kHourglassBase[0][i];
+  const double dt = 1e-12;  // no geometry change to speak of
+  calc_stress_and_force_for_elems(d, d.parts[0], std::get<ElasticMaterial>(d.parts[0].material), dt);
+  const double bulk = young / (3.0 * (1.0 - 2.0 * poisson)), shear = young / (2.0 * (1.0 + poisson));
+  const double sound = std::sqrt((bulk + 4.0 / 3.0 * shear) / rho);
+  const double power = 0.1 * rho * sound * a * a / 4.0 * (8.0 * u) * (8.0 * u);
+  // The mid-step geometry moves by dt·u = 1e-11 m: 1e-8 of a, far below 1e-6.
+  EXPECT_NEAR(d.elements.hourglass_energy[0] / dt, power, 1e-6 * power);
 }
 
 }  // namespace

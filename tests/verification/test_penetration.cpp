@@ -105,6 +105,41 @@ TEST(PenetrationSymmetry, QuarterAndFullModelsAgree) {
   EXPECT_NEAR(quarter, full, 0.01 * full);
 }
 
+TEST(PenetrationCrushedLayer, NoErosionAt1000KeepsTheNoseAndItsEnergyBalance) {
+  // The paper's cube at h = 1 mm, EROSION_OFF, 1000 m/s: the layer under the
+  // nose crushes thinner than the penalty's penetration and folds. Before
+  // the continuing contact and the hourglass cap, the nose slipped through
+  // at 11 mm (then flew on at a constant 386 m/s) and, once held, a folded
+  // element blew the energy balance to 57% at 21 us. 24 us covers both.
+  Collect rows;
+  RunResult result;
+  final_depth(R"({"penetration": {"impactVelocity": 1000, "erosion": "EROSION_OFF"},)"
+              R"( "numerics": {"elementSize": 0.001, "endTime": 2.4e-5}})",
+              &result, &rows);
+  ASSERT_EQ(result.status, RunStatus::completed) << result.message;
+  double worst_energy = 0.0;
+  for (const HistoryRow& row : rows.rows)
+    worst_energy = std::max(worst_energy, std::abs(row[history_index("energy_error")]));
+  // Under 1% here when it works; 2% is the bound of every penetration test.
+  EXPECT_LT(worst_energy, 0.02);
+  auto velocity_at = [&](double t) {
+    for (const HistoryRow& row : rows.rows)
+      if (row[history_index("time")] >= t - 1e-9) return row[history_index("projectile_velocity")];
+    return rows.rows.back()[history_index("projectile_velocity")];
+  };
+  // A nose still pushing concrete feels at least its quasi-static
+  // resistance, Forrestal's pi a^2 S fc (S = 82.6 fc^-0.544 = 10.65 for
+  // 43.1 MPa): 10.5 kN on the 1.102 g FSP, 76 m/s off its speed from 16 to
+  // 24 us. Half of that separates holding (~190 m/s lost) from slipping
+  // through (~20 m/s lost, friction on the sides only).
+  const double radius = 5.385e-3 / 2.0, fc = 43.1e6, mass = 1.102e-3;
+  const double resistance = M_PI * radius * radius * 82.6 * std::pow(fc / 1e6, -0.544) * fc;
+  const double loss = velocity_at(16e-6) - velocity_at(24e-6);
+  std::printf("EROSION_OFF 1000 m/s, h = 1 mm: %.1f m/s lost from 16 to 24 us, worst energy error %.2e\n", loss,
+              worst_energy);
+  EXPECT_GT(loss, 0.5 * resistance / mass * 8e-6);
+}
+
 class PenetrationRange : public ::testing::TestWithParam<std::tuple<int, std::string>> {};
 
 TEST_P(PenetrationRange, CompletesWithoutFailure) {
