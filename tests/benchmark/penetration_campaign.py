@@ -17,6 +17,7 @@ import argparse
 import datetime
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -116,11 +117,20 @@ class Run:
         status = {"command": " ".join(command), "started_utc": utc_now()}
         try:
             with open(self.log_path, "w") as log:
-                completed = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT, timeout=timeout)
-            status["exit_code"] = completed.returncode
-        except subprocess.TimeoutExpired:
-            status["exit_code"] = None
-            status["message"] = "killed after the run timeout of %g s" % timeout
+                process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT)
+                try:
+                    status["exit_code"] = process.wait(timeout=timeout)
+                except subprocess.TimeoutExpired:
+                    # Ctrl-C: crater cancels and writes the partial result, whose
+                    # depth so far the tables still show; kill only if it hangs.
+                    process.send_signal(signal.SIGINT)
+                    try:
+                        process.wait(timeout=120)
+                    except subprocess.TimeoutExpired:
+                        process.kill()
+                        process.wait()
+                    status["exit_code"] = None
+                    status["message"] = "cancelled after the run timeout of %g s" % timeout
         except OSError as error:
             status["exit_code"] = None
             status["message"] = "could not start crater: %s" % error
