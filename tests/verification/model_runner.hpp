@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -58,6 +59,19 @@ struct ModelRunner {
       ASSERT_FALSE(failure.failed) << failure.message;
       if (stop && stop()) return;
     }
+  }
+
+  // Steps until `end_time`, handing a history row to `on_row` every
+  // `interval` of simulated time; `on_row` returns true to stop early. It
+  // also stops once nothing sets a step (every element eroded).
+  void sample_every(double end_time, double interval, const std::function<bool(const HistoryRow&)>& on_row) {
+    double next = 0.0;
+    run_until(end_time, [&] {
+      if (!std::isfinite(solver->dt())) return true;
+      if (solver->time() < next) return false;
+      next += interval;
+      return on_row(sample());
+    });
   }
 };
 

@@ -133,12 +133,7 @@ Specimen drop_specimen(const char* erosion) {
                   R"("}, "numerics": {"endTime": 6e-4}})");
   Specimen s;
   s.initial_mass = run.value(run.sample(), "target_mass");
-  double next = 0.0;
-  run.run_until(6e-4, [&] {
-    if (!std::isfinite(run.solver->dt())) return true;  // everything eroded
-    if (run.solver->time() < next) return false;
-    next += 1e-5;
-    const HistoryRow row = run.sample();
+  run.sample_every(6e-4, 1e-5, [&](const HistoryRow& row) {
     const double fem_sph = run.value(row, "target_mass") + run.value(row, "sph_mass");
     s.worst_fem_sph_mass_error = std::max(s.worst_fem_sph_mass_error, std::abs(fem_sph - s.initial_mass) / s.initial_mass);
     s.worst_energy = std::max(s.worst_energy, std::abs(run.value(row, "energy_error")));

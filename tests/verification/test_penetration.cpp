@@ -41,11 +41,7 @@ MassTrace trace_masses(const char* erosion) {
   const Body& target = d.bodies[run.model->target_body];
   MassTrace t;
   t.initial = run.value(run.sample(), "target_mass");
-  double next = 0.0;
-  run.run_until(6e-5, [&] {
-    if (run.solver->time() < next) return false;
-    next += 1e-6;
-    const HistoryRow row = run.sample();
+  run.sample_every(6e-5, 1e-6, [&](const HistoryRow& row) {
     const double balance = run.value(row, "target_mass") + run.value(row, "lost_mass");
     t.worst_off_balance = std::max(t.worst_off_balance, std::abs(balance - t.initial) / t.initial);
     t.worst_energy = std::max(t.worst_energy, std::abs(run.value(row, "energy_error")));
