@@ -1,6 +1,9 @@
 // resolve_spec: fill every default, then validate every field (DESIGN §3.8).
 // One code path for `crater run` and craterd.
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
+#include <optional>
 #include <sstream>
 
 #include "scene/spec.hpp"
@@ -36,32 +39,50 @@ void require_positive(double value, double hi, const std::string& field, const c
 
 // ---- defaults ----
 
-void fill_material_defaults(v1::Material& m, const v1::Material& fallback) {
-  if (m.model_case() == v1::Material::MODEL_NOT_SET) {
-    const double density = m.density();
-    m = fallback;
-    if (density != 0.0) m.set_density(density);
-    return;
+// Every field `from` has and `to` leaves out is copied: a user may change one
+// constant of a default set only. Fields of `to` that are present, an explicit
+// 0 included, are the user's and stay.
+void fill_unset_fields(google::protobuf::Message& to, const google::protobuf::Message& from) {
+  const auto* reflection = to.GetReflection();
+  const auto* descriptor = to.GetDescriptor();
+  for (int i = 0; i < descriptor->field_count(); ++i) {
+    const auto* field = descriptor->field(i);
+    if (field->cpp_type() != google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE) continue;
+    if (!reflection->HasField(to, field) && reflection->HasField(from, field))
+      reflection->SetDouble(&to, field, reflection->GetDouble(from, field));
   }
-  if (m.model_case() == v1::Material::kHjc) {
-    // Field by field from Table 1: a user may change one constant only.
-    const v1::Material table = defaults::table1_concrete();
-    const auto* d = table.hjc().GetReflection();
-    const auto* desc = table.hjc().GetDescriptor();
-    for (int i = 0; i < desc->field_count(); ++i) {
-      const auto* f = desc->field(i);
-      if (!d->HasField(m.hjc(), f)) d->SetDouble(m.mutable_hjc(), f, d->GetDouble(table.hjc(), f));
-    }
-    if (m.density() == 0.0) m.set_density(table.density());
-    return;
-  }
-  if (m.density() == 0.0) m.set_density(fallback.density() != 0.0 ? fallback.density() : 7850.0);
 }
 
+void fill_material_defaults(v1::Material& m, const v1::Material& fallback) {
+  if (m.model_case() == v1::Material::MODEL_NOT_SET) {
+    const std::optional<double> density = m.has_density() ? std::optional(m.density()) : std::nullopt;
+    m = fallback;
+    if (density) m.set_density(*density);
+    return;
+  }
+  // A model given by name takes its defaults field by field: HJC from Table 1
+  // whatever the body, the others from the body's default if it is that model.
+  const v1::Material hjc_table = defaults::table1_concrete();
+  const v1::Material& source = m.model_case() == v1::Material::kHjc ? hjc_table : fallback;
+  if (source.model_case() == m.model_case()) {
+    switch (m.model_case()) {
+      case v1::Material::kHjc: fill_unset_fields(*m.mutable_hjc(), source.hjc()); break;
+      case v1::Material::kElastic: fill_unset_fields(*m.mutable_elastic(), source.elastic()); break;
+      case v1::Material::kBilinear: fill_unset_fields(*m.mutable_bilinear(), source.bilinear()); break;
+      case v1::Material::MODEL_NOT_SET: break;
+    }
+    if (!m.has_density()) m.set_density(source.density());
+  }
+  if (!m.has_density()) m.set_density(fallback.density());
+}
+
+// A body's shape left out is the scene's default shape; a cylinder given in
+// part takes the default cylinder's other dimension.
 void fill_body_defaults(v1::Body& body, double diameter, double length, const v1::Material& material) {
-  if (body.shape_case() == v1::Body::SHAPE_NOT_SET) {
-    body.mutable_cylinder()->set_diameter(diameter);
-    body.mutable_cylinder()->set_length(length);
+  if (body.shape_case() == v1::Body::SHAPE_NOT_SET || body.has_cylinder()) {
+    auto& cylinder = *body.mutable_cylinder();
+    if (!cylinder.has_diameter()) cylinder.set_diameter(diameter);
+    if (!cylinder.has_length()) cylinder.set_length(length);
   }
   fill_material_defaults(*body.mutable_material(), material);
 }
@@ -80,23 +101,23 @@ void fill_defaults(v1::JobSpec& spec) {
   auto& numerics = *spec.mutable_numerics();
   if (spec.has_penetration()) {
     auto& p = *spec.mutable_penetration();
-    if (p.impact_velocity() == 0.0) p.set_impact_velocity(defaults::kPenetrationVelocity);
+    if (!p.has_impact_velocity()) p.set_impact_velocity(defaults::kPenetrationVelocity);
     if (!p.has_friction()) p.set_friction(defaults::kPenetrationFriction);
     if (p.erosion() == v1::EROSION_MODE_UNSPECIFIED) p.set_erosion(v1::EROSION_TO_SPH);
     fill_body_defaults(*p.mutable_projectile(), defaults::kProjectileDiameter,
                        defaults::kProjectileLength, defaults::table2_steel());
-    if (p.target().shape_case() == v1::Body::SHAPE_NOT_SET) {
+    if (p.target().shape_case() == v1::Body::SHAPE_NOT_SET || p.target().has_box()) {
       auto* box = p.mutable_target()->mutable_box();
-      box->set_size_x(defaults::kTargetSize);
-      box->set_size_y(defaults::kTargetSize);
-      box->set_size_z(defaults::kTargetSize);
+      if (!box->has_size_x()) box->set_size_x(defaults::kTargetSize);
+      if (!box->has_size_y()) box->set_size_y(defaults::kTargetSize);
+      if (!box->has_size_z()) box->set_size_z(defaults::kTargetSize);
     }
     fill_material_defaults(*p.mutable_target()->mutable_material(), defaults::table1_concrete());
-    if (numerics.element_size() == 0.0) numerics.set_element_size(defaults::kPenetrationElementSize);
+    if (!numerics.has_element_size()) numerics.set_element_size(defaults::kPenetrationElementSize);
     if (!numerics.has_end_time()) numerics.set_end_time(defaults::kPenetrationEndTime);
   } else {
     auto& w = *spec.mutable_rigid_wall();
-    if (w.impact_velocity() == 0.0) w.set_impact_velocity(defaults::kWallVelocity);
+    if (!w.has_impact_velocity()) w.set_impact_velocity(defaults::kWallVelocity);
     if (!w.has_friction()) w.set_friction(defaults::kWallFriction);
     if (w.erosion() == v1::EROSION_MODE_UNSPECIFIED) w.set_erosion(v1::EROSION_OFF);
     fill_body_defaults(*w.mutable_body(), defaults::kSpecimenDiameter, defaults::kSpecimenLength,
@@ -126,7 +147,7 @@ void fill_derived_defaults(v1::JobSpec& spec) {
   auto& numerics = *spec.mutable_numerics();
   if (!spec.has_rigid_wall()) return;
   const auto& body = spec.rigid_wall().body();
-  if (numerics.element_size() == 0.0)
+  if (!numerics.has_element_size())
     numerics.set_element_size(smallest_dimension(body) / defaults::kCellsAcrossBody);
   if (!numerics.has_end_time()) {
     // Long enough for a plastic body to stop (~ L/V) and an elastic one to
@@ -139,16 +160,34 @@ void fill_derived_defaults(v1::JobSpec& spec) {
 
 // ---- validation ----
 
+// A field the defaults could not fill (a box for the wall scene's body, an
+// elastic modulus where the body's default is another model) must be given.
+// `optional_fields` may stay absent (they mean "none").
+void require_given(const google::protobuf::Message& message, const std::string& path,
+                   std::initializer_list<std::string_view> optional_fields = {}) {
+  const auto* reflection = message.GetReflection();
+  const auto* descriptor = message.GetDescriptor();
+  for (int i = 0; i < descriptor->field_count(); ++i) {
+    const auto* field = descriptor->field(i);
+    if (field->cpp_type() != google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE) continue;
+    if (std::find(optional_fields.begin(), optional_fields.end(), field->name()) != optional_fields.end()) continue;
+    if (!reflection->HasField(message, field))
+      throw SpecError(path + "." + field->name(), "must be given: there is no default for it here");
+  }
+}
+
 void validate_material(const v1::Material& m, const std::string& path) {
   require_range(m.density(), 1.0, 30000.0, path + ".density", "kg/m^3");
   switch (m.model_case()) {
     case v1::Material::kElastic:
+      require_given(m.elastic(), path + ".elastic");
       require_positive(m.elastic().youngs_modulus(), 1e13, path + ".elastic.youngs_modulus", "Pa");
       require_range(m.elastic().poisson_ratio(), 0.0, 0.49, path + ".elastic.poisson_ratio", "");
       break;
     case v1::Material::kBilinear: {
       const auto& b = m.bilinear();
       const std::string p = path + ".bilinear";
+      require_given(b, p, {"failure_strain"});
       require_positive(b.youngs_modulus(), 1e13, p + ".youngs_modulus", "Pa");
       require_range(b.poisson_ratio(), 0.0, 0.49, p + ".poisson_ratio", "");
       require_positive(b.yield_stress(), b.youngs_modulus() * 0.1, p + ".yield_stress", "Pa (at most E/10)");
@@ -188,9 +227,11 @@ void validate_material(const v1::Material& m, const std::string& path) {
 void validate_body(const v1::Body& body, const std::string& path, double element_size) {
   if (body.rigid()) throw SpecError(path + ".rigid", "rigid bodies are not supported yet; allowed: false");
   if (body.has_cylinder()) {
+    require_given(body.cylinder(), path + ".cylinder");
     require_range(body.cylinder().diameter(), 1e-4, 2.0, path + ".cylinder.diameter", "m");
     require_range(body.cylinder().length(), 1e-4, 10.0, path + ".cylinder.length", "m");
   } else {
+    require_given(body.box(), path + ".box");
     require_range(body.box().size_x(), 1e-4, 10.0, path + ".box.size_x", "m");
     require_range(body.box().size_y(), 1e-4, 10.0, path + ".box.size_y", "m");
     require_range(body.box().size_z(), 1e-4, 10.0, path + ".box.size_z", "m");

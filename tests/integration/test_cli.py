@@ -65,6 +65,10 @@ BAD_SPECS = [
     ("absurd threads", json.dumps(tiny(numerics={"elementSize": 0.0025, "threads": 100000})),
      "numerics.threads"),
     ("long name", json.dumps(tiny(name="n" * 10000)), "name"),
+    # An explicit 0 is a value (DESIGN §4): refused, never the default run for minutes.
+    ("explicit zero density", '{"penetration": {"impactVelocity": 500, "target": {"material": {"density": 0}}}}',
+     "penetration.target.material.density"),
+    ("explicit zero velocity", '{"penetration": {"impactVelocity": 0}}', "penetration.impact_velocity"),
 ]
 
 

@@ -29,7 +29,7 @@ const BadSpec kBadSpecs[] = {
      "rigid_wall.body.material.elastic.youngs_modulus"},
     {R"({"rigidWall": {"body": {"material": {"elastic": {"youngsModulus": 2e11, "poissonRatio": 0.5}}}}})",
      "rigid_wall.body.material.elastic.poisson_ratio"},
-    {R"({"rigidWall": {"body": {"material": {"bilinear": {"youngsModulus": 2e11, "poissonRatio": 0.3, "yieldStress": -1}}}}})",
+    {R"({"rigidWall": {"body": {"material": {"bilinear": {"youngsModulus": 2e11, "poissonRatio": 0.3, "yieldStress": -1, "tangentModulus": 0}}}}})",
      "rigid_wall.body.material.bilinear.yield_stress"},
     {R"({"rigidWall": {"body": {"material": {"hjc": {"fc": -4}}}}})", "rigid_wall.body.material.hjc.fc"},
     {R"({"rigidWall": {"body": {"material": {"hjc": {"muLock": 1e-9}}}}})", "rigid_wall.body.material.hjc.mu_lock"},
@@ -60,6 +60,24 @@ const BadSpec kBadSpecs[] = {
     {R"({"rigidWall": {}, "labels": {"": "x"}})", "labels"},
     // A snapshot per microsecond of a 10 ms run: 10^4 copies of the model.
     {R"({"rigidWall": {}, "numerics": {"endTime": 1e-2}, "output": {"fieldInterval": 1e-6}})", "output.field_interval"},
+    // An explicit 0 is a value, not "left out" (DESIGN §4): refused where 0 is out of range.
+    {R"({"penetration": {"impactVelocity": 0}})", "penetration.impact_velocity"},
+    {R"({"rigidWall": {"impactVelocity": 0}})", "rigid_wall.impact_velocity"},
+    {R"({"penetration": {"impactVelocity": 500, "target": {"material": {"density": 0}}}})",
+     "penetration.target.material.density"},
+    {R"({"penetration": {"projectile": {"material": {"density": 0}}}})", "penetration.projectile.material.density"},
+    {R"({"penetration": {}, "numerics": {"elementSize": 0}})", "numerics.element_size"},
+    {R"({"rigidWall": {}, "numerics": {"elementSize": 0}})", "numerics.element_size"},
+    {R"({"penetration": {"projectile": {"cylinder": {"diameter": 0}}}})", "penetration.projectile.cylinder.diameter"},
+    {R"({"penetration": {"target": {"box": {"sizeZ": 0}}}})", "penetration.target.box.size_z"},
+    {R"({"penetration": {"projectile": {"material": {"bilinear": {"yieldStress": 0}}}}})",
+     "penetration.projectile.material.bilinear.yield_stress"},
+    {R"({"rigidWall": {"body": {"material": {"hjc": {"fc": 0}}}}})", "rigid_wall.body.material.hjc.fc"},
+    // What no default can fill must be given: the wall scene's box, an
+    // elastic body where the default is HJC concrete.
+    {R"({"rigidWall": {"body": {"box": {"sizeX": 0.01, "sizeZ": 0.01}}}})", "rigid_wall.body.box.size_y"},
+    {R"({"rigidWall": {"body": {"material": {"elastic": {"youngsModulus": 2e11}}}}})",
+     "rigid_wall.body.material.elastic.poisson_ratio"},
 };
 
 TEST(SpecValidation, EveryBadFieldIsRefusedByName) {
@@ -98,6 +116,28 @@ TEST(SpecValidation, DefaultsAreFilledAndEchoed) {
   EXPECT_DOUBLE_EQ(one.rigid_wall().body().material().hjc().fc(), 3e7);
   EXPECT_DOUBLE_EQ(one.rigid_wall().body().material().hjc().k1(), 8.5e10);
   EXPECT_DOUBLE_EQ(one.rigid_wall().body().material().density(), 2400.0);
+}
+
+TEST(SpecValidation, LeftOutFieldsTakeTheDefaultsFieldByField) {
+  // One dimension of the projectile, one constant of its Table 2 steel, one
+  // side of the target: the rest are the paper's.
+  const v1::JobSpec spec = resolve_spec(parse_spec_json(
+      R"({"penetration": {"projectile": {"cylinder": {"length": 0.01}, "material": {"bilinear": {"yieldStress": 1e9}}},
+                          "target": {"box": {"sizeZ": 0.2}}}})"));
+  const auto& projectile = spec.penetration().projectile();
+  EXPECT_DOUBLE_EQ(projectile.cylinder().length(), 0.01);
+  EXPECT_DOUBLE_EQ(projectile.cylinder().diameter(), 5.385e-3);
+  EXPECT_DOUBLE_EQ(projectile.material().bilinear().yield_stress(), 1e9);
+  const v1::Material steel = resolve_spec(parse_spec_json(R"({"penetration": {}})")).penetration().projectile().material();
+  EXPECT_DOUBLE_EQ(projectile.material().bilinear().youngs_modulus(), steel.bilinear().youngs_modulus());
+  EXPECT_DOUBLE_EQ(projectile.material().bilinear().tangent_modulus(), steel.bilinear().tangent_modulus());
+  EXPECT_FALSE(projectile.material().bilinear().has_failure_strain());
+  EXPECT_DOUBLE_EQ(projectile.material().density(), steel.density());
+  EXPECT_DOUBLE_EQ(spec.penetration().target().box().size_z(), 0.2);
+  EXPECT_DOUBLE_EQ(spec.penetration().target().box().size_x(), 0.1);
+  // A field written as its default's value and one left out resolve alike.
+  EXPECT_EQ(spec_to_json(resolve_spec(parse_spec_json(R"({"penetration": {"impactVelocity": 500}})"))),
+            spec_to_json(resolve_spec(parse_spec_json(R"({"penetration": {}})"))));
 }
 
 }  // namespace
