@@ -21,6 +21,23 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(SQLite3 REQUIRED)
 
+# Sanitizer builds (`make sanitize`, `make fuzz`): every target, generated code
+# included, is built with the listed sanitizers, e.g. -DCRATER_SANITIZE=address,undefined
+# or =thread. An error is fatal (no recovery), so a UBSan report fails its test.
+set(CRATER_SANITIZE "" CACHE STRING "Sanitizers to build with (address,undefined | thread); empty for none")
+# libFuzzer harnesses (tests/fuzz): needs clang; instruments every target for coverage.
+option(CRATER_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only)" OFF)
+if(CRATER_SANITIZE)
+  add_compile_options(-fsanitize=${CRATER_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${CRATER_SANITIZE})
+endif()
+if(CRATER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CRATER_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Warnings for our own code only (generated code is compiled without them).
 set(CRATER_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 

@@ -8,6 +8,7 @@ packages=(
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libhdf5-dev libeigen3-dev libspdlog-dev libgtest-dev libcli11-dev libsqlite3-dev
   python3-grpcio python3-protobuf python3-h5py python3-numpy python3-matplotlib python3-pytest
+  clang libfuzzer-14-dev libomp-dev
 )
 
 missing=()
