@@ -20,3 +20,6 @@ add_subdirectory(benchmark)
 # DESIGN §1.1: no core/ folder includes one of its own or a higher rank.
 add_test(NAME layering.core_includes
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.py ${PROJECT_SOURCE_DIR}/core)
+
+# Fuzz harnesses and their replay of the seed corpus and past crashes (issue 12).
+add_subdirectory(fuzz)
