@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "api/simulation.hpp"
+#include "file_digest.hpp"
 #include "history_sample.hpp"
 
 namespace craterd {
@@ -88,6 +89,7 @@ void CraterService::fill_job(const JobRecord& record, crater::v1::Job* job) cons
   job->set_result_size(record.result_size);
   job->set_result_sha256(record.result_sha256);
   job->set_attempts(record.attempts);
+  if (record.resumed_from) job->set_resumed_from(*record.resumed_from);
 
   auto last = record.last_sample;
   auto count = record.sample_count;
@@ -258,6 +260,22 @@ Status CraterService::WatchJob(grpc::ServerContext* context,
   }
 }
 
+Status CraterService::check_result_digest(const JobRecord& record, const std::filesystem::path& path) const {
+  std::string digest;
+  try {
+    digest = sha256_file(path);
+  } catch (const std::exception& error) {
+    spdlog::error("job {} result unreadable: {}", record.id, error.what());
+    return Status(StatusCode::DATA_LOSS, "the result file of job " + record.id + " cannot be read");
+  }
+  if (digest == record.result_sha256) return Status::OK;
+  spdlog::error("job {} result corrupt: SHA-256 {} on disk, {} recorded when it was written", record.id, digest,
+                record.result_sha256);
+  return Status(StatusCode::DATA_LOSS, "the result file of job " + record.id +
+                                           " is corrupt: its SHA-256 no longer matches the one recorded when it "
+                                           "was written (" + record.result_sha256 + ")");
+}
+
 Status CraterService::FetchResult(grpc::ServerContext* context,
                                   const crater::v1::FetchResultRequest* request,
                                   grpc::ServerWriter<crater::v1::ResultChunk>* writer) {
@@ -280,6 +298,9 @@ Status CraterService::FetchResult(grpc::ServerContext* context,
     spdlog::error("job {} result missing: {}", record->id, path.string());
     return Status(StatusCode::DATA_LOSS, "the result file of job " + record->id + " is missing");
   }
+  // A file changed on disk since it was written is reported, never served:
+  // the digest recorded at write time is checked before the first byte goes.
+  if (const auto status = check_result_digest(*record, path); !status.ok()) return status;
   const std::uint32_t chunk =
       request->chunk_size() == 0 ? kDefaultChunk : std::min(request->chunk_size(), kMaxChunk);
   std::vector<char> buffer(chunk);

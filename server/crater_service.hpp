@@ -41,6 +41,8 @@ class CraterService final : public crater::v1::CraterService::Service {
   // The stored record merged with what only the live log knows yet.
   void fill_job(const JobRecord& record, crater::v1::Job* job) const;
   bool load_job(const std::string& id, crater::v1::Job* job);
+  // OK if the result file still has the SHA-256 recorded when it was written.
+  grpc::Status check_result_digest(const JobRecord& record, const std::filesystem::path& path) const;
 
   JobStore& store_;
   Scheduler& scheduler_;

@@ -36,10 +36,10 @@ void JobLog::set_state(JobState state, std::string message, std::string end_reas
   changed_.notify_all();
 }
 
-void JobLog::restart(JobState state) {
+void JobLog::restart(JobState state, std::vector<crater::HistoryRow> rows) {
   {
     std::lock_guard lock(mutex_);
-    rows_.clear();
+    rows_ = std::move(rows);
     state_ = state;
     message_.clear();
     end_reason_.clear();

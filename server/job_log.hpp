@@ -30,8 +30,9 @@ class JobLog {
   // A new state; a terminal state closes the log (nothing is appended after).
   void set_state(crater::v1::JobState state, std::string message = {},
                  std::string end_reason = {});
-  // Discards the rows of an interrupted attempt (the job will run again).
-  void restart(crater::v1::JobState state);
+  // A new attempt: the rows are those it goes on from (a checkpoint's), none
+  // if it begins again at t = 0.
+  void restart(crater::v1::JobState state, std::vector<crater::HistoryRow> rows = {});
 
   struct Snapshot {
     std::vector<crater::HistoryRow> rows;  // rows [from, total)

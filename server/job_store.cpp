@@ -35,7 +35,8 @@ CREATE TABLE IF NOT EXISTS jobs (
   result_size   INTEGER NOT NULL DEFAULT 0,
   result_sha256 TEXT    NOT NULL DEFAULT '',
   sample_count  INTEGER NOT NULL DEFAULT 0,
-  last_sample   BLOB
+  last_sample   BLOB,
+  resumed_from  REAL
 );
 CREATE INDEX IF NOT EXISTS jobs_by_state ON jobs(state, seq);
 CREATE TABLE IF NOT EXISTS job_labels (
@@ -54,7 +55,7 @@ CREATE TABLE IF NOT EXISTS job_history (
 
 constexpr const char* kJobColumns =
     "seq, id, name, state, spec, create_us, start_us, end_us, attempts, message, end_reason, "
-    "result_size, result_sha256, sample_count, last_sample";
+    "result_size, result_sha256, sample_count, last_sample, resumed_from";
 
 std::string history_columns() {
   std::string columns;
@@ -96,9 +97,20 @@ class JobStore::Statement {
                             SQLITE_TRANSIENT));
     return *this;
   }
+  // An empty blob is bound as one, never as NULL (a job that ended before its
+  // first sample has an empty history, and the column is NOT NULL).
   Statement& bind_blob(int index, const void* data, std::size_t size) {
-    check(sqlite3_bind_blob64(statement_, index, data, size, SQLITE_TRANSIENT));
+    check(size == 0 ? sqlite3_bind_zeroblob(statement_, index, 0)
+                    : sqlite3_bind_blob64(statement_, index, data, size, SQLITE_TRANSIENT));
     return *this;
+  }
+  Statement& bind(int index, std::optional<double> value) {
+    check(value ? sqlite3_bind_double(statement_, index, *value) : sqlite3_bind_null(statement_, index));
+    return *this;
+  }
+  std::optional<double> real_or_null(int column) {
+    if (sqlite3_column_type(statement_, column) == SQLITE_NULL) return std::nullopt;
+    return sqlite3_column_double(statement_, column);
   }
   Statement& bind_null(int index) {
     check(sqlite3_bind_null(statement_, index));
@@ -178,6 +190,17 @@ JobStore::JobStore(const std::filesystem::path& database) {
   execute("PRAGMA synchronous=FULL");
   execute("PRAGMA foreign_keys=ON");
   execute(kSchema);
+  add_column_if_missing("resumed_from", "REAL");
+}
+
+// A database of an earlier version lacks the columns added since: add them
+// (every new column takes NULL or its default for the jobs already there).
+void JobStore::add_column_if_missing(const char* column, const char* type) {
+  sqlite3_stmt* probe = nullptr;
+  const std::string select = std::string("SELECT ") + column + " FROM jobs LIMIT 0";
+  const bool present = sqlite3_prepare_v2(db_, select.c_str(), -1, &probe, nullptr) == SQLITE_OK;
+  sqlite3_finalize(probe);
+  if (!present) execute((std::string("ALTER TABLE jobs ADD COLUMN ") + column + " " + type).c_str());
 }
 
 JobStore::~JobStore() { sqlite3_close(db_); }
@@ -231,6 +254,7 @@ JobRecord JobStore::read_row(Statement& statement) {
     std::memcpy(row.data(), last.data(), sizeof(HistoryRow));
     record.last_sample = row;
   }
+  record.resumed_from = statement.real_or_null(15);
   return record;
 }
 
@@ -284,14 +308,15 @@ void JobStore::transition(const std::string& id, JobState from, JobState to,
   }
 }
 
-std::uint32_t JobStore::mark_running(const std::string& id, std::int64_t start_us) {
+std::uint32_t JobStore::mark_running(const std::string& id, std::int64_t start_us,
+                                     std::optional<double> resumed_from) {
   std::lock_guard lock(mutex_);
   Transaction transaction(db_);
   transition(id, crater::v1::QUEUED, crater::v1::RUNNING, "");
   Statement update(db_,
                    "UPDATE jobs SET start_us = ?, attempts = attempts + 1, sample_count = 0, "
-                   "last_sample = NULL WHERE id = ?");
-  update.bind(1, start_us).bind(2, id).run();
+                   "last_sample = NULL, resumed_from = ? WHERE id = ?");
+  update.bind(1, start_us).bind(2, resumed_from).bind(3, id).run();
   Statement select(db_, "SELECT attempts FROM jobs WHERE id = ?");
   select.bind(1, id);
   select.step();

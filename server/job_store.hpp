@@ -36,6 +36,7 @@ struct JobRecord {
   std::int64_t start_us = 0;
   std::int64_t end_us = 0;
   std::uint32_t attempts = 0;
+  std::optional<double> resumed_from;  // s simulated, if this attempt resumed from a checkpoint
   std::string message;
   std::string end_reason;
   std::uint64_t result_size = 0;
@@ -75,8 +76,11 @@ class JobStore {
   std::optional<JobRecord> get(const std::string& id);
   std::vector<JobRecord> list(const JobFilter& filter);
 
-  // QUEUED -> RUNNING at start_us; returns the attempt number (1 for the first run).
-  std::uint32_t mark_running(const std::string& id, std::int64_t start_us);
+  // QUEUED -> RUNNING at start_us, from the beginning or from a checkpoint
+  // at simulated time `resumed_from`; returns the attempt number (1 for the
+  // first run).
+  std::uint32_t mark_running(const std::string& id, std::int64_t start_us,
+                             std::optional<double> resumed_from = std::nullopt);
   // RUNNING -> a terminal state, with its result and full history.
   void mark_finished(const std::string& id, const JobOutcome& outcome);
   // QUEUED -> CANCELLED before it ever ran.
@@ -94,6 +98,7 @@ class JobStore {
  private:
   class Statement;
   void execute(const char* sql);
+  void add_column_if_missing(const char* column, const char* type);
   void transition(const std::string& id, crater::v1::JobState from, crater::v1::JobState to,
                   const std::string& message);
   JobRecord read_row(Statement& statement);

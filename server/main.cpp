@@ -38,6 +38,7 @@ struct Options {
   fs::path tls_key;
   fs::path ready_file;
   double grace_period = 0.0;
+  double checkpoint_interval = 60.0;
   std::string log_level = "info";
 };
 
@@ -156,6 +157,8 @@ int serve(const Options& options) {
   scheduler_options.threads_per_job = options.threads_per_job;
   scheduler_options.max_queue = options.max_queue;
   scheduler_options.results_dir = options.data_dir / "results";
+  scheduler_options.checkpoint_interval = options.checkpoint_interval;
+  scheduler_options.checkpoints_dir = options.data_dir / "checkpoints";
   craterd::Scheduler scheduler(store, scheduler_options);
   craterd::CraterService service(
       store, scheduler, {token, options.threads_per_job, scheduler_options.results_dir});
@@ -232,6 +235,11 @@ int main(int argc, char** argv) {
   app.add_option("--grace-period", options.grace_period,
                  "on SIGTERM, seconds running jobs may take to finish before they are "
                  "interrupted and queued again")
+      ->check(CLI::Range(0.0, 86400.0))
+      ->capture_default_str();
+  app.add_option("--checkpoint-interval", options.checkpoint_interval,
+                 "seconds of wall time between a running job's checkpoints (DESIGN §6); an interrupted "
+                 "job goes on from its last one; 0 = none (it runs again from the start)")
       ->check(CLI::Range(0.0, 86400.0))
       ->capture_default_str();
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error")

@@ -32,7 +32,8 @@ JobState to_state(crater::RunStatus status) {
   switch (status) {
     case crater::RunStatus::completed: return crater::v1::SUCCEEDED;
     case crater::RunStatus::cancelled: return crater::v1::CANCELLED;
-    case crater::RunStatus::failed: break;
+    case crater::RunStatus::failed:
+    case crater::RunStatus::suspended: break;  // never recorded as an end: it is re-queued
   }
   return crater::v1::FAILED;
 }
@@ -41,11 +42,15 @@ JobState to_state(crater::RunStatus status) {
 // lock, never a wait for a watcher.
 class LogObserver final : public crater::RunObserver {
  public:
-  explicit LogObserver(JobLog& log) : log_(log) {}
+  LogObserver(JobLog& log, const std::string& id) : log_(log), id_(id) {}
   void on_sample(const crater::HistoryRow& row) override { log_.append(row); }
+  void on_checkpoint(double time, double wall_seconds, std::uintmax_t bytes) override {
+    spdlog::debug("job {} checkpoint at t = {:.9g} s: {:.1f} MB in {:.3f} s", id_, time, static_cast<double>(bytes) / 1e6, wall_seconds);
+  }
 
  private:
   JobLog& log_;
+  const std::string& id_;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -179,7 +184,8 @@ void Scheduler::attach(const std::string& id, crater::Simulation* simulation) {
   std::lock_guard lock(mutex_);
   auto& running = running_.at(id);
   running.simulation = simulation;
-  if (running.cancel_requested || stopping_) simulation->cancel();
+  if (running.cancel_requested) simulation->cancel();
+  if (stopping_) simulation->suspend();
 }
 
 bool Scheduler::detach(const std::string& id) {
@@ -189,11 +195,67 @@ bool Scheduler::detach(const std::string& id) {
   return running.cancel_requested;
 }
 
+std::optional<crater::CheckpointPolicy> Scheduler::checkpoint_policy(const std::string& id) const {
+  if (options_.checkpoint_interval <= 0.0 || options_.checkpoints_dir.empty()) return std::nullopt;
+  return crater::CheckpointPolicy{options_.checkpoints_dir / id, options_.checkpoint_interval};
+}
+
+std::unique_ptr<crater::Simulation> Scheduler::prepare(QueuedJob& job, std::optional<double>& resumed_from) {
+  std::unique_ptr<crater::Simulation> simulation = std::move(job.prebuilt);
+  if (!simulation) simulation = std::make_unique<crater::Simulation>(job.spec, options_.threads_per_job);
+  const auto policy = checkpoint_policy(job.id);
+  std::error_code error;
+  if (!policy || !std::filesystem::exists(policy->checkpoint_file(), error)) {
+    if (policy) std::filesystem::remove_all(policy->directory, error);  // a start's staged fields
+    return simulation;
+  }
+  try {
+    const auto started = std::chrono::steady_clock::now();
+    simulation->restore(policy->checkpoint_file());
+    resumed_from = simulation->time();
+    spdlog::info("job {} resumes from its checkpoint at t = {:.9g} s (cycle {}, {} samples) in {:.3f} s", job.id,
+                 *resumed_from, simulation->cycle(), simulation->history().size(), seconds_since(started));
+    return simulation;
+  } catch (const std::exception& restore_error) {
+    // A damaged checkpoint costs the work it held, never the job.
+    spdlog::warn("job {} cannot resume ({}); it runs again from the start", job.id, restore_error.what());
+    std::filesystem::remove_all(policy->directory, error);
+    return std::make_unique<crater::Simulation>(job.spec, options_.threads_per_job);
+  }
+}
+
+namespace {
+
+crater::RunResult failure(const std::exception& error) {
+  crater::RunResult result;
+  result.status = crater::RunStatus::failed;
+  if (dynamic_cast<const crater::SpecError*>(&error)) {
+    result.message = std::string("spec refused: ") + error.what();
+    result.end_reason = "refused";
+  } else {
+    result.message = std::string("internal error: ") + error.what();
+    result.end_reason = "error";
+  }
+  return result;
+}
+
+}  // namespace
+
 void Scheduler::run(int worker, QueuedJob job) {
   const auto& id = job.id;
+  const auto started = std::chrono::steady_clock::now();
+  const auto result_path = options_.results_dir / (id + ".h5");
+  crater::RunResult result;
+  std::optional<double> resumed_from;
+  std::unique_ptr<crater::Simulation> built;
+  try {
+    built = prepare(job, resumed_from);
+  } catch (const std::exception& error) {
+    result = failure(error);  // recorded as the attempt's end below
+  }
   std::uint32_t attempt = 0;
   try {
-    attempt = store_.mark_running(id, job.start_us);
+    attempt = store_.mark_running(id, job.start_us, resumed_from);
   } catch (const std::exception& error) {
     spdlog::error("job {} cannot start: {}", id, error.what());
     std::lock_guard lock(mutex_);
@@ -201,80 +263,80 @@ void Scheduler::run(int worker, QueuedJob job) {
     logs_.erase(id);
     return;
   }
-  job.log->restart(crater::v1::RUNNING);
-  spdlog::info("job {} running on worker {} (attempt {}, {} threads)", id, worker, attempt,
-               options_.threads_per_job);
+  job.log->restart(crater::v1::RUNNING, resumed_from ? built->history() : std::vector<crater::HistoryRow>{});
+  spdlog::info("job {} running on worker {} (attempt {}, {} threads{})", id, worker, attempt,
+               options_.threads_per_job, resumed_from ? ", resumed" : "");
 
-  const auto started = std::chrono::steady_clock::now();
-  const auto result_path = options_.results_dir / (id + ".h5");
-  crater::RunResult result;
   bool user_cancelled = false;
-  try {
-    std::unique_ptr<crater::Simulation> built = std::move(job.prebuilt);
-    if (!built) built = std::make_unique<crater::Simulation>(job.spec, options_.threads_per_job);
-    crater::Simulation& simulation = *built;
-    attach(id, &simulation);
-    struct Detach {
-      Scheduler& scheduler;
-      const std::string& id;
-      bool& cancelled;
-      ~Detach() { cancelled = scheduler.detach(id); }
-    } detach_on_exit{*this, id, user_cancelled};
-    LogObserver observer(*job.log);
-    result = simulation.run(result_path, &observer);
-  } catch (const crater::SpecError& error) {
-    result.status = crater::RunStatus::failed;
-    result.message = std::string("spec refused: ") + error.what();
-    result.end_reason = "refused";
-  } catch (const std::exception& error) {
-    result.status = crater::RunStatus::failed;
-    result.message = std::string("internal error: ") + error.what();
-    result.end_reason = "error";
+  if (built) {
+    try {
+      attach(id, built.get());
+      struct Detach {
+        Scheduler& scheduler;
+        const std::string& id;
+        bool& cancelled;
+        ~Detach() { cancelled = scheduler.detach(id); }
+      } detach_on_exit{*this, id, user_cancelled};
+      LogObserver observer(*job.log, id);
+      const auto policy = checkpoint_policy(id);
+      result = built->run(result_path, &observer, policy ? &*policy : nullptr);
+    } catch (const std::exception& error) {
+      result = failure(error);
+    }
   }
-
-  if (result.status == crater::RunStatus::cancelled && !user_cancelled && stopping()) {
-    const std::string message = "interrupted by a daemon shutdown; runs again on the next start";
+  if (result.status == crater::RunStatus::suspended ||
+      (result.status == crater::RunStatus::cancelled && !user_cancelled && stopping())) {
+    const std::string message =
+        result.status == crater::RunStatus::suspended
+            ? "interrupted by a daemon shutdown; goes on from its checkpoint on the next start (" + result.message + ")"
+            : "interrupted by a daemon shutdown; runs again on the next start";
     try {
       store_.mark_requeued(id, message);
     } catch (const std::exception& error) {
       spdlog::error("job {} cannot be re-queued: {}", id, error.what());
     }
     job.log->set_state(crater::v1::QUEUED, message);
-    spdlog::info("job {} interrupted by shutdown after {:.3f} s; queued again", id,
-                 seconds_since(started));
+    spdlog::info("job {} interrupted by shutdown after {:.3f} s; queued again: {}", id, seconds_since(started),
+                 message);
   } else {
-    JobOutcome outcome;
-    outcome.state = to_state(result.status);
-    outcome.message = result.message;
-    outcome.end_reason = result.end_reason;
-    outcome.history = job.log->rows();
-    std::error_code error;
-    if (std::filesystem::is_regular_file(result_path, error)) {
-      try {
-        outcome.result_size = std::filesystem::file_size(result_path);
-        outcome.result_sha256 = sha256_file(result_path);
-      } catch (const std::exception& digest_error) {
-        spdlog::error("job {} result unreadable: {}", id, digest_error.what());
-        outcome.result_size = 0;
-      }
-    }
-    try {
-      store_.mark_finished(id, outcome);
-    } catch (const std::exception& store_error) {
-      spdlog::error("job {} cannot record its end: {}", id, store_error.what());
-    }
-    job.log->set_state(outcome.state, outcome.message, outcome.end_reason);
-    const auto level = outcome.state == crater::v1::FAILED ? spdlog::level::warn
-                                                           : spdlog::level::info;
-    spdlog::log(level, "job {} {} after {:.3f} s: {} samples, end_reason {}, result {} bytes{}{}",
-                id, crater::v1::JobState_Name(outcome.state), seconds_since(started),
-                outcome.history.size(), outcome.end_reason.empty() ? "-" : outcome.end_reason,
-                outcome.result_size, outcome.message.empty() ? "" : ": ", outcome.message);
+    record_end(id, *job.log, result, result_path, seconds_since(started));
   }
   std::lock_guard lock(mutex_);
   running_.erase(id);
   logs_.erase(id);
   job_ended_.notify_all();
+}
+
+void Scheduler::record_end(const std::string& id, JobLog& log, const crater::RunResult& result,
+                           const std::filesystem::path& result_path, double seconds) {
+  JobOutcome outcome;
+  outcome.state = to_state(result.status);
+  outcome.message = result.message;
+  outcome.end_reason = result.end_reason;
+  outcome.history = log.rows();
+  std::error_code error;
+  if (std::filesystem::is_regular_file(result_path, error)) {
+    try {
+      outcome.result_size = std::filesystem::file_size(result_path);
+      outcome.result_sha256 = sha256_file(result_path);
+    } catch (const std::exception& digest_error) {
+      spdlog::error("job {} result unreadable: {}", id, digest_error.what());
+      outcome.result_size = 0;
+    }
+  }
+  try {
+    store_.mark_finished(id, outcome);
+  } catch (const std::exception& store_error) {
+    spdlog::error("job {} cannot record its end: {}", id, store_error.what());
+  }
+  // The job has ended: whatever it staged for a resumption is of no use now.
+  if (const auto policy = checkpoint_policy(id)) std::filesystem::remove_all(policy->directory, error);
+  log.set_state(outcome.state, outcome.message, outcome.end_reason);
+  const auto level = outcome.state == crater::v1::FAILED ? spdlog::level::warn : spdlog::level::info;
+  spdlog::log(level, "job {} {} after {:.3f} s: {} samples, end_reason {}, result {} bytes{}{}", id,
+              crater::v1::JobState_Name(outcome.state), seconds, outcome.history.size(),
+              outcome.end_reason.empty() ? "-" : outcome.end_reason, outcome.result_size,
+              outcome.message.empty() ? "" : ": ", outcome.message);
 }
 
 void Scheduler::stop_accepting() {
@@ -294,7 +356,7 @@ void Scheduler::shutdown() {
     accepting_ = false;
     stopping_ = true;
     for (auto& [id, running] : running_) {
-      if (running.simulation) running.simulation->cancel();
+      if (running.simulation) running.simulation->suspend();
       spdlog::info("job {} interrupted by shutdown", id);
     }
     for (auto& [id, log] : logs_) log->wake_all();

@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -19,9 +20,7 @@
 #include "job_log.hpp"
 #include "job_store.hpp"
 
-namespace crater {
-class Simulation;
-}
+#include "api/simulation.hpp"
 
 namespace craterd {
 
@@ -30,6 +29,11 @@ struct SchedulerOptions {
   int threads_per_job = 1;       // passed to Simulation; 0 = the spec's numerics.threads
   std::size_t max_queue = 1000;  // queued (not running) jobs accepted at once
   std::filesystem::path results_dir;
+  // DESIGN §6: a running job checkpoints every checkpoint_interval seconds of
+  // wall time into checkpoints_dir/<id>; 0 = never (an interrupted job then
+  // runs again from the start).
+  double checkpoint_interval = 60.0;
+  std::filesystem::path checkpoints_dir;
 };
 
 class QueueFull : public std::runtime_error {
@@ -69,8 +73,8 @@ class Scheduler {
   std::uint64_t queue_position(const std::string& id) const;
 
   // Shutdown, in order: refuse new jobs; give running jobs up to `grace` to
-  // finish; interrupt the rest (they go back to QUEUED and run again on the
-  // next start) and join the workers.
+  // finish; interrupt the rest (each writes a checkpoint and goes back to
+  // QUEUED, to go on from it on the next start) and join the workers.
   void stop_accepting();
   void wait_for_running(std::chrono::milliseconds grace);
   void shutdown();
@@ -92,6 +96,12 @@ class Scheduler {
 
   void work(int worker);
   void run(int worker, QueuedJob job);
+  // The job's simulation, restored from its checkpoint if it has a usable
+  // one; `resumed_from` is then the simulated time it goes on from.
+  std::unique_ptr<crater::Simulation> prepare(QueuedJob& job, std::optional<double>& resumed_from);
+  void record_end(const std::string& id, JobLog& log, const crater::RunResult& result,
+                  const std::filesystem::path& result_path, double seconds);
+  std::optional<crater::CheckpointPolicy> checkpoint_policy(const std::string& id) const;
   // Registers the simulation so that cancel() can reach it; false if the
   // job was cancelled or the daemon is stopping already.
   void attach(const std::string& id, crater::Simulation* simulation);

@@ -4,12 +4,15 @@
 #include <grpcpp/grpcpp.h>
 #include <openssl/evp.h>
 
+#include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include "commands.hpp"
 #include "json_text.hpp"
@@ -160,55 +163,90 @@ ProgressValues progress_values(const v1::HistorySample& sample) {
   return values;
 }
 
+// How long a watch keeps asking a daemon that went away (a restart): the
+// job's samples are all kept, so it goes on where it stopped.
+constexpr auto kReconnectWindow = std::chrono::seconds(60);
+constexpr auto kReconnectPause = std::chrono::milliseconds(250);
+
 // Follows a job to its end: a progress line on stderr, or (--json) every
 // event as one JSON line on stdout. Returns the exit code of the end state.
+// A daemon that goes away mid-way is asked again from the next sample (no
+// gap, no duplicate); each new stream begins with its job event.
 int follow(Connection& connection, const std::string& id, bool json) {
-  grpc::ClientContext context;
-  connection.prepare(context, false);
-  v1::WatchJobRequest request;
-  request.set_id(id);
-  auto reader = connection.stub().WatchJob(&context, request);
-  v1::ProgressEvent event;
   ProgressLine line(stderr, 0.0, id + " ");
   JobState end = v1::JOB_STATE_UNSPECIFIED;
   std::string message;
   std::string end_reason;
   std::optional<ProgressValues> last;
-  while (reader->Read(&event)) {
-    if (json) {
-      std::printf("%s\n", to_json(event).c_str());
-      std::fflush(stdout);
+  std::uint64_t next_index = 0;
+  bool unavailable = false;
+  auto unavailable_since = std::chrono::steady_clock::now();
+  for (;;) {
+    grpc::ClientContext context;
+    connection.prepare(context, false);
+    v1::WatchJobRequest request;
+    request.set_id(id);
+    request.set_start_index(next_index);
+    auto reader = connection.stub().WatchJob(&context, request);
+    v1::ProgressEvent event;
+    while (reader->Read(&event)) {
+      unavailable = false;
+      if (json) {
+        std::printf("%s\n", to_json(event).c_str());
+        std::fflush(stdout);
+      }
+      switch (event.event_case()) {
+        case v1::ProgressEvent::kJob:
+          line.set_end_time(event.job().simulated_end_time());
+          if (!json && event.job().state() == v1::QUEUED) {
+            std::fprintf(stderr, "%s QUEUED (position %llu)\n", id.c_str(),
+                         static_cast<unsigned long long>(event.job().queue_position()));
+          }
+          break;
+        case v1::ProgressEvent::kSample:
+          next_index = event.sample().index() + 1;
+          last = progress_values(event.sample());
+          if (!json) line.update(*last);
+          break;
+        case v1::ProgressEvent::kState:
+          if (is_terminal(event.state().state())) {
+            end = event.state().state();
+            message = event.state().message();
+            end_reason = event.state().end_reason();
+          } else if (!json) {
+            line.finish();
+            std::fprintf(stderr, "%s %s%s%s\n", id.c_str(), state_name(event.state().state()).c_str(),
+                         event.state().message().empty() ? "" : ": ", event.state().message().c_str());
+          }
+          break;
+        case v1::ProgressEvent::EVENT_NOT_SET: break;
+      }
     }
-    switch (event.event_case()) {
-      case v1::ProgressEvent::kJob:
-        line.set_end_time(event.job().simulated_end_time());
-        if (!json && event.job().state() == v1::QUEUED) {
-          std::fprintf(stderr, "%s QUEUED (position %llu)\n", id.c_str(),
-                       static_cast<unsigned long long>(event.job().queue_position()));
-        }
-        break;
-      case v1::ProgressEvent::kSample:
-        last = progress_values(event.sample());
-        if (!json) line.update(*last);
-        break;
-      case v1::ProgressEvent::kState:
-        if (is_terminal(event.state().state())) {
-          end = event.state().state();
-          message = event.state().message();
-          end_reason = event.state().end_reason();
-        } else if (!json) {
+    const grpc::Status status = reader->Finish();
+    const auto now = std::chrono::steady_clock::now();
+    // A daemon going down ends the stream UNAVAILABLE, or CANCELLED for a
+    // call that reaches it while it shuts down (this client never cancels).
+    const bool daemon_gone = status.error_code() == grpc::StatusCode::UNAVAILABLE ||
+                             status.error_code() == grpc::StatusCode::CANCELLED;
+    if (daemon_gone && end == v1::JOB_STATE_UNSPECIFIED &&
+        (!unavailable || now - unavailable_since < kReconnectWindow)) {
+      if (!unavailable) {
+        unavailable = true;
+        unavailable_since = now;
+        if (!json) {
           line.finish();
-          std::fprintf(stderr, "%s %s%s%s\n", id.c_str(), state_name(event.state().state()).c_str(),
-                       event.state().message().empty() ? "" : ": ", event.state().message().c_str());
+          std::fprintf(stderr, "%s: craterd unavailable; reconnecting at sample %llu\n", id.c_str(),
+                       static_cast<unsigned long long>(next_index));
         }
-        break;
-      case v1::ProgressEvent::EVENT_NOT_SET: break;
+      }
+      std::this_thread::sleep_for(kReconnectPause);
+      continue;
     }
+    if (!json && last) line.update(*last, true);
+    line.finish();
+    if (!status.ok()) return rpc_error(connection, status);
+    break;
   }
-  const grpc::Status status = reader->Finish();
-  if (!json && last) line.update(*last, true);
-  line.finish();
-  if (!status.ok()) return rpc_error(connection, status);
   if (!json) {
     std::printf("%s %s (%s)%s%s\n", id.c_str(), state_name(end).c_str(),
                 end_reason.empty() ? "-" : end_reason.c_str(), message.empty() ? "" : ": ",
@@ -280,7 +318,9 @@ int status_command(const RemoteOptions& remote, const std::string& id) {
                                                        job.simulated_end_time()).c_str());
   }
   std::printf("created     %s\n", local_time(job.create_time()).c_str());
-  std::printf("started     %s (attempt %u)\n", local_time(job.start_time()).c_str(), job.attempts());
+  std::printf("started     %s (attempt %u", local_time(job.start_time()).c_str(), job.attempts());
+  if (job.has_resumed_from()) std::printf(", resumed from its checkpoint at t %.3f us", job.resumed_from() * 1e6);
+  std::printf(")\n");
   std::printf("ended       %s\n", local_time(job.end_time()).c_str());
   if (job.result_size() > 0) {
     std::printf("result      %llu bytes, sha256 %s\n",

@@ -112,7 +112,8 @@ int run_in_process(const RunOptions& options) {
   switch (result.status) {
     case RunStatus::completed: return kOk;
     case RunStatus::cancelled: return kJobCancelled;
-    case RunStatus::failed: break;
+    case RunStatus::failed:
+    case RunStatus::suspended: break;  // only a run with a CheckpointPolicy suspends
   }
   return kJobFailed;
 }

@@ -12,6 +12,7 @@
 #include "coupling/sph_coupling.hpp"
 #include "base/archive.hpp"
 #include "fem/element_forces.hpp"
+#include "io/durable_file.hpp"
 #include "io/result_file.hpp"
 #include "scene/history_sampler.hpp"
 #include "scene/model.hpp"
@@ -32,6 +33,7 @@ std::string_view to_string(RunStatus status) {
     case RunStatus::completed: return "completed";
     case RunStatus::cancelled: return "cancelled";
     case RunStatus::failed: return "failed";
+    case RunStatus::suspended: return "suspended";
   }
   return "failed";
 }
@@ -42,6 +44,7 @@ struct Simulation::Impl {
   std::unique_ptr<Solver> solver;
   std::unique_ptr<HistorySampler> sampler;
   std::atomic<bool> cancel_requested{false};
+  std::atomic<bool> suspend_requested{false};
   int threads = 1;
   RunObserver* observer = nullptr;
   std::chrono::steady_clock::time_point start;
@@ -51,6 +54,7 @@ struct Simulation::Impl {
     double max_depth = 0.0, next_sample = 0.0, next_field = 0.0;
     double wall_before = 0.0;  // s, of the run before the last restore
     double time_output = 0.0;
+    int snapshots = 0;  // field snapshots written (or staged) so far
   } progress;
   std::vector<HistoryRow> history;
   RunResult result;
@@ -67,6 +71,10 @@ struct Simulation::Impl {
   bool advance();
   void finish(RunStatus status, std::string end_reason, std::string message = {});
   void persist(Archive& archive);
+  void write_fields(ResultFile& file);
+  void write_checkpoint(const std::filesystem::path& path);
+  // Checkpoints when due or asked to suspend; true if the run is to stop.
+  bool checkpoint_if_due(const CheckpointPolicy& policy, std::chrono::steady_clock::time_point& last);
   // Where an energy blow-up sits: the element holding the most internal +
   // hourglass energy, with its part and both values.
   std::string largest_energy_element() const {
@@ -164,6 +172,7 @@ const v1::JobSpec& Simulation::spec() const { return impl_->spec; }
 std::size_t Simulation::element_count() const { return impl_->model->domain.elements.size(); }
 std::size_t Simulation::node_count() const { return impl_->model->domain.nodes.size(); }
 void Simulation::cancel() { impl_->cancel_requested.store(true); }
+void Simulation::suspend() { impl_->suspend_requested.store(true); }
 HistoryRow Simulation::sample() const { return impl_->sampler->sample(*impl_->solver, impl_->elapsed()); }
 
 void Simulation::Impl::begin() {
@@ -241,7 +250,7 @@ bool Simulation::Impl::advance() {
 }
 
 namespace {
-constexpr char kCheckpointMagic[] = "crater-checkpoint-1";
+constexpr char kCheckpointMagic[] = "crater-checkpoint-2";
 }
 
 void Simulation::Impl::persist(Archive& a) {
@@ -257,23 +266,60 @@ void Simulation::Impl::persist(Archive& a) {
   a(progress, history, result.status, result.message, result.end_reason, result.history_rows);
 }
 
-RunResult Simulation::run(const std::filesystem::path& result_path, RunObserver* observer) {
+void Simulation::Impl::write_fields(ResultFile& file) {
+  file.write_fields(snapshot());
+  ++progress.snapshots;
+}
+
+bool Simulation::Impl::checkpoint_if_due(const CheckpointPolicy& policy,
+                                         std::chrono::steady_clock::time_point& last) {
+  const bool suspending = suspend_requested.load();
+  const auto now = std::chrono::steady_clock::now();
+  if (!suspending && std::chrono::duration<double>(now - last).count() < policy.interval) return false;
+  write_checkpoint(policy.checkpoint_file());
+  last = std::chrono::steady_clock::now();
+  if (observer) {
+    std::error_code ignored;
+    observer->on_checkpoint(solver->time(), std::chrono::duration<double>(last - now).count(),
+                            std::filesystem::file_size(policy.checkpoint_file(), ignored));
+  }
+  if (!suspending) return false;
+  result.status = RunStatus::suspended;
+  result.end_reason = "suspended";
+  result.message = "suspended at t = " + std::to_string(solver->time()) + " s with a checkpoint";
+  return true;
+}
+
+RunResult Simulation::run(const std::filesystem::path& result_path, RunObserver* observer,
+                          const CheckpointPolicy* checkpoints) {
   Impl& s = *impl_;
   s.observer = observer;
   try {
-    ResultFile file(result_path);
+    std::unique_ptr<ResultFile> file =
+        checkpoints ? std::make_unique<ResultFile>(result_path, checkpoints->directory / "fields", s.progress.snapshots)
+                    : std::make_unique<ResultFile>(result_path);
     s.begin();
+    auto last_checkpoint = std::chrono::steady_clock::now();
     while (!s.progress.finished) {
       if (s.solver->time() >= s.progress.next_field) {
-        file.write_fields(s.snapshot());
+        s.write_fields(*file);
         s.progress.next_field += s.model->field_interval;
       }
+      if (!checkpoints && s.suspend_requested.load()) s.cancel_requested.store(true);
       if (!s.advance()) break;
+      if (checkpoints && s.checkpoint_if_due(*checkpoints, last_checkpoint)) {
+        s.observer = nullptr;
+        return s.result;
+      }
     }
-    file.write_fields(s.snapshot());
+    s.write_fields(*file);
     ResultAttributes attributes{spec_to_json(s.spec), std::string(to_string(s.result.status)), s.result.message,
                                 s.model->domain.symmetry_factor};
-    file.commit(attributes, s.history, s.summary(s.elapsed()));
+    file->commit(attributes, s.history, s.summary(s.elapsed()));
+    if (checkpoints) {
+      std::error_code ignored;
+      std::filesystem::remove_all(checkpoints->directory, ignored);
+    }
   } catch (const std::exception& error) {
     s.result.status = RunStatus::failed;
     s.result.end_reason = "failed";
@@ -291,22 +337,24 @@ const RunResult& Simulation::result() const { return impl_->result; }
 const std::vector<HistoryRow>& Simulation::history() const { return impl_->history; }
 FieldSnapshot Simulation::snapshot() const { return impl_->snapshot(); }
 
-void Simulation::checkpoint(const std::filesystem::path& path) const {
+void Simulation::checkpoint(const std::filesystem::path& path) const { impl_->write_checkpoint(path); }
+
+void Simulation::Impl::write_checkpoint(const std::filesystem::path& path) {
   std::filesystem::path temporary = path;
   temporary += ".tmp";
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error("cannot write checkpoint " + temporary.string());
     Archive archive(out);
-    Impl& s = *impl_;
-    const double wall_before = s.progress.wall_before;
-    s.progress.wall_before = s.elapsed();  // the wall time so far travels with the checkpoint
-    s.persist(archive);
-    s.progress.wall_before = wall_before;
+    const double wall_before = progress.wall_before;
+    progress.wall_before = elapsed();  // the wall time so far travels with the checkpoint
+    persist(archive);
+    progress.wall_before = wall_before;
     out.flush();
     if (!out) throw std::runtime_error("cannot write checkpoint " + temporary.string());
   }
-  std::filesystem::rename(temporary, path);
+  durable_rename(temporary, path);
 }
 
 void Simulation::restore(const std::filesystem::path& path) {

@@ -3,6 +3,7 @@
 // JobSpec, run it with an observer, cancel it from another thread. The core
 // knows nothing of gRPC or of the server's threads.
 #include <atomic>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -17,7 +18,9 @@
 
 namespace crater {
 
-enum class RunStatus { completed, cancelled, failed };
+// suspended: stopped by suspend() with a checkpoint to go on from; no result
+// file is written.
+enum class RunStatus { completed, cancelled, failed, suspended };
 std::string_view to_string(RunStatus status);
 
 struct RunResult {
@@ -33,6 +36,19 @@ class RunObserver {
  public:
   virtual ~RunObserver() = default;
   virtual void on_sample(const HistoryRow& row) = 0;
+  // A checkpoint was written: the simulated time it holds, what writing it
+  // cost and its size.
+  virtual void on_checkpoint(double /*time*/, double /*wall_seconds*/, std::uintmax_t /*bytes*/) {}
+};
+
+// Where and how often run() checkpoints (DESIGN §6). The directory holds the
+// checkpoint and the field snapshots taken so far; a run restored from it
+// goes on to the same result file as an uninterrupted one. run() removes it
+// once the result is written.
+struct CheckpointPolicy {
+  std::filesystem::path directory;
+  double interval = 60.0;  // s of wall time between checkpoints
+  std::filesystem::path checkpoint_file() const { return directory / "state.ckpt"; }
 };
 
 struct Model;
@@ -55,7 +71,10 @@ class Simulation {
   // renamed) plus an XDMF file beside it. Never throws for a physical
   // failure: that is a RunResult with status failed. The file is written in
   // every outcome. After restore() the run continues from the checkpoint.
-  RunResult run(const std::filesystem::path& result_path, RunObserver* observer = nullptr);
+  // With a CheckpointPolicy it also checkpoints every policy.interval, and
+  // suspend() ends it with a checkpoint.
+  RunResult run(const std::filesystem::path& result_path, RunObserver* observer = nullptr,
+                const CheckpointPolicy* checkpoints = nullptr);
 
   // One cycle, then the history sample and the stop rules when due (the
   // first call also takes the first step and the first row). Returns false
@@ -70,6 +89,10 @@ class Simulation {
 
   // Thread-safe: the run stops at its next history sample, status cancelled.
   void cancel();
+  // Thread-safe: a run() with a CheckpointPolicy stops after its current
+  // cycle, writes a checkpoint and returns suspended; without one this is
+  // cancel().
+  void suspend();
 
   // s and cycles so far.
   double time() const;

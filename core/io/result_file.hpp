@@ -4,6 +4,11 @@
 // Field snapshots go in as the run reaches them; the history (buffered in
 // memory by the caller) and the summary go in at commit. An XDMF file beside
 // it lets ParaView open the snapshot series.
+//
+// A run that checkpoints stages its snapshots instead: each one a complete
+// file of its own in a stage directory, flushed to disk before it is named,
+// so a run resumed from a checkpoint after a crash still has every snapshot
+// taken before the checkpoint. They are copied into the result at commit.
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -29,6 +34,9 @@ struct ResultSummary {
 class ResultFile {
  public:
   explicit ResultFile(std::filesystem::path path);
+  // Stages the snapshots in `stage` (created if missing), numbering from
+  // `first_snapshot`: the snapshots [0, first_snapshot) are staged already.
+  ResultFile(std::filesystem::path path, std::filesystem::path stage, int first_snapshot);
   ~ResultFile();
   ResultFile(const ResultFile&) = delete;
   ResultFile& operator=(const ResultFile&) = delete;
@@ -39,7 +47,10 @@ class ResultFile {
   const std::filesystem::path& path() const { return path_; }
 
  private:
-  std::filesystem::path path_, temporary_;
+  void stage_fields(const FieldSnapshot& snapshot);
+  void copy_staged_fields();
+
+  std::filesystem::path path_, temporary_, stage_;
   long file_ = -1;
   int snapshots_ = 0;
   std::vector<std::pair<double, std::pair<std::size_t, std::size_t>>> snapshot_sizes_;  // time, nodes, elements

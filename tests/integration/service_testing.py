@@ -51,6 +51,41 @@ def long(**top):
     return rigid_wall(length=1.0, element_size=0.002, end_time=3e-4, **top)
 
 
+def resumable(**top):
+    """~300 samples and 7 field snapshots over about ten seconds: long enough
+    to checkpoint several times and be killed between checkpoints."""
+    spec = rigid_wall(length=1.0, element_size=0.0015, end_time=3e-4, **top)
+    spec["output"]["fieldInterval"] = 5e-5
+    return spec
+
+
+def datasets_of(path, skip=("history/wall_time",)) -> dict:
+    """Every dataset of a result file by path, as numpy arrays; the
+    wall-clock ones are left out (they time the machine, not the physics)."""
+    import h5py
+    import numpy as np
+
+    out = {}
+    with h5py.File(path, "r") as file:
+        def visit(name, item):
+            if isinstance(item, h5py.Dataset) and name not in skip:
+                out[name] = np.asarray(item[()])
+        file.visititems(visit)
+    return out
+
+
+def assert_same_datasets(expected_path, actual_path):
+    """The two result files hold the same datasets, bit for bit."""
+    import numpy as np
+
+    expected, actual = datasets_of(expected_path), datasets_of(actual_path)
+    assert sorted(expected) == sorted(actual)
+    for name, values in expected.items():
+        assert values.dtype == actual[name].dtype and values.shape == actual[name].shape, name
+        assert values.tobytes() == actual[name].tobytes(), f"{name} differs"
+    assert any(name.startswith("fields/3/") for name in expected)
+
+
 def bin_path(name: str) -> str:
     return find_binary(name)
 

@@ -4,10 +4,12 @@
 // restart test. Bitwise, not within a tolerance: the step is deterministic,
 // so any difference means an array the next cycle reads was not carried.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 
 #include "api/simulation.hpp"
@@ -109,6 +111,103 @@ TEST(Checkpoint, PenetrationWithActiveParticlesAndContactPairsContinuesBitwise) 
         return since >= 0 && s.cycle() >= since + 30;
       },
       400);
+}
+
+// Every dataset of a result file (a group's members, recursively) with its
+// raw bytes, the wall-clock ones left out: they time the machine.
+void collect_datasets(hid_t group, const std::string& prefix, std::map<std::string, std::vector<char>>& out) {
+  hsize_t count = 0;
+  H5Gget_num_objs(group, &count);
+  for (hsize_t i = 0; i < count; ++i) {
+    char name[256];
+    H5Gget_objname_by_idx(group, i, name, sizeof name);
+    const std::string path = prefix + "/" + name;
+    if (H5Gget_objtype_by_idx(group, i) == H5G_GROUP) {
+      const hid_t child = H5Gopen2(group, name, H5P_DEFAULT);
+      collect_datasets(child, path, out);
+      H5Gclose(child);
+      continue;
+    }
+    if (path == "/history/wall_time") continue;
+    const hid_t set = H5Dopen2(group, name, H5P_DEFAULT);
+    std::vector<char> bytes(H5Dget_storage_size(set));
+    if (!bytes.empty()) H5Dread(set, H5Dget_type(set), H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
+    out[path] = std::move(bytes);
+    H5Dclose(set);
+  }
+}
+
+std::map<std::string, std::vector<char>> datasets_of(const std::filesystem::path& path) {
+  std::map<std::string, std::vector<char>> out;
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_GE(file, 0) << path;
+  if (file < 0) return out;
+  collect_datasets(file, "", out);
+  H5Fclose(file);
+  return out;
+}
+
+// Suspends the run it observes at its `at`-th history sample.
+class SuspendAt final : public RunObserver {
+ public:
+  SuspendAt(Simulation& simulation, std::size_t at) : simulation_(simulation), at_(at) {}
+  void on_sample(const HistoryRow&) override {
+    if (++samples_ == at_) simulation_.suspend();
+  }
+  void on_checkpoint(double time, double, std::uintmax_t bytes) override {
+    checkpoints_.push_back(time);
+    EXPECT_GT(bytes, 0u);
+  }
+  std::vector<double> checkpoints_;
+
+ private:
+  Simulation& simulation_;
+  std::size_t at_, samples_ = 0;
+};
+
+// DESIGN §6: a run suspended with a checkpoint and resumed in a fresh
+// Simulation writes the same result file as one never interrupted: the same
+// history and the same field snapshots, those taken before the checkpoint
+// included, bit for bit.
+TEST(Checkpoint, SuspendedRunResumesToTheSameResultFile) {
+  const std::string taylor =
+      R"({"rigidWall": {"impactVelocity": 227, "body": {"cylinder": {"diameter": 0.0064, "length": 0.0324},)"
+      R"( "material": {"density": 8930, "bilinear": {"youngsModulus": 1.17e11, "poissonRatio": 0.35,)"
+      R"( "yieldStress": 4e8, "tangentModulus": 1e8}}}}, "numerics": {"elementSize": 0.0016, "endTime": 4e-5},)"
+      R"( "output": {"fieldInterval": 5e-6}})";
+  const auto plain_path = testing::unique_result_path("suspend-plain");
+  Simulation plain(parse_spec_json(taylor));
+  ASSERT_EQ(plain.run(plain_path).status, RunStatus::completed);
+
+  const CheckpointPolicy policy{testing::unique_result_path("suspend-dir"), 1e9};
+  const auto resumed_path = testing::unique_result_path("suspend-resumed");
+  Simulation first(parse_spec_json(taylor));
+  SuspendAt suspend(first, 17);  // past three field snapshots
+  const RunResult stopped = first.run(resumed_path, &suspend, &policy);
+  ASSERT_EQ(stopped.status, RunStatus::suspended) << stopped.message;
+  EXPECT_FALSE(std::filesystem::exists(resumed_path)) << "a suspended run writes no result";
+  ASSERT_EQ(suspend.checkpoints_.size(), 1u);
+  EXPECT_TRUE(std::filesystem::exists(policy.checkpoint_file()));
+
+  Simulation second(parse_spec_json(taylor));
+  second.restore(policy.checkpoint_file());
+  EXPECT_EQ(second.time(), suspend.checkpoints_[0]);
+  EXPECT_EQ(second.history().size(), 17u);
+  ASSERT_EQ(second.run(resumed_path, nullptr, &policy).status, RunStatus::completed);
+  EXPECT_FALSE(std::filesystem::exists(policy.directory)) << "the checkpoint outlived its job";
+
+  const auto expected = datasets_of(plain_path);
+  const auto actual = datasets_of(resumed_path);
+  EXPECT_GT(expected.count("/fields/3/nodes"), 0u);
+  ASSERT_EQ(expected.size(), actual.size());
+  for (const auto& [name, bytes] : expected) {
+    ASSERT_TRUE(actual.count(name)) << name;
+    EXPECT_TRUE(actual.at(name) == bytes) << name << " differs";
+  }
+  for (const auto& path : {plain_path, resumed_path}) {
+    std::filesystem::remove(path);
+    std::filesystem::remove(std::filesystem::path(path).replace_extension(".xdmf"));
+  }
 }
 
 TEST(Checkpoint, RefusesACheckpointOfAnotherSpec) {

@@ -187,21 +187,45 @@ class Client:
         finally:
             stream.cancel()
 
-    def watch(self, job_id: str, start_index: int = 0) -> Iterator[dict]:
+    def watch(self, job_id: str, start_index: int = 0, reconnect_timeout: float = 60.0) -> Iterator[dict]:
         """Every history sample of the job (recorded so far, then live) as a
         dict keyed by the DESIGN §5 names; ends when the job ends. The final
-        state is then in `self.last_state` and its message in `self.last_message`."""
+        state is then in `self.last_state` and its message in `self.last_message`.
+        If the daemon goes away (a restart, a crash), it is asked again for up
+        to `reconnect_timeout` seconds and the watch goes on from the next
+        sample: no gap, no duplicate."""
         self.last_state = None
         self.last_message = ""
-        for event in self.events(job_id, start_index):
-            kind = event.WhichOneof("event")
-            if kind == "sample":
-                yield sample_dict(event.sample)
-            elif kind == "state":
-                name = service_pb2.JobState.Name(event.state.state)
-                if name in TERMINAL_STATES:
-                    self.last_state = name
-                    self.last_message = event.state.message
+        next_index = start_index
+        unavailable_since = None
+        while True:
+            request = service_pb2.WatchJobRequest(id=job_id, start_index=next_index)
+            stream = self._stub.WatchJob(request, metadata=self._metadata)
+            try:
+                for event in stream:
+                    unavailable_since = None
+                    kind = event.WhichOneof("event")
+                    if kind == "sample":
+                        next_index = event.sample.index + 1
+                        yield sample_dict(event.sample)
+                    elif kind == "state":
+                        name = service_pb2.JobState.Name(event.state.state)
+                        if name in TERMINAL_STATES:
+                            self.last_state = name
+                            self.last_message = event.state.message
+                            return
+                return
+            except grpc.RpcError as error:
+                # A daemon going down ends the stream UNAVAILABLE, or CANCELLED
+                # for a call that reaches it while it shuts down.
+                if error.code() not in (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.CANCELLED):
+                    raise _error(error) from None
+                unavailable_since = unavailable_since or time.monotonic()
+                if time.monotonic() - unavailable_since > reconnect_timeout:
+                    raise _error(error) from None
+            finally:
+                stream.cancel()
+            time.sleep(0.2)  # the daemon is restarting: ask again
 
     def wait(self, job_id: str, timeout: float | None = None) -> str:
         """Blocks until the job ends; returns "SUCCEEDED", "FAILED" or "CANCELLED".

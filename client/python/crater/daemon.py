@@ -32,7 +32,8 @@ def find_binary(name: str) -> str:
 
 class LocalDaemon:
     def __init__(self, data_dir=None, *, workers=1, threads_per_job=1, max_queue=None,
-                 token_file=None, extra_args=(), craterd=None, log_path=None):
+                 token_file=None, extra_args=(), craterd=None, log_path=None, listen="127.0.0.1:0",
+                 checkpoint_interval=None):
         self._own_dir = data_dir is None
         self.data_dir = Path(data_dir or tempfile.mkdtemp(prefix="craterd-"))
         self.craterd = craterd or find_binary("craterd")
@@ -41,7 +42,10 @@ class LocalDaemon:
             self.args += ["--max-queue", str(max_queue)]
         if token_file is not None:
             self.args += ["--auth-token-file", str(token_file)]
+        if checkpoint_interval is not None:
+            self.args += ["--checkpoint-interval", str(checkpoint_interval)]
         self.args += list(extra_args)
+        self.listen = listen
         self.log_path = Path(log_path) if log_path else self.data_dir / "craterd.log"
         self.process = None
         self.address = None
@@ -53,7 +57,7 @@ class LocalDaemon:
         self.data_dir.mkdir(parents=True, exist_ok=True)
         log = open(self.log_path, "ab")
         self.process = subprocess.Popen(
-            [self.craterd, "--listen", "127.0.0.1:0", "--data-dir", str(self.data_dir),
+            [self.craterd, "--listen", self.listen, "--data-dir", str(self.data_dir),
              "--ready-file", str(ready), *self.args],
             stdout=log, stderr=subprocess.STDOUT)
         log.close()
