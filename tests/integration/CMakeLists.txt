@@ -13,8 +13,4 @@ if(TARGET craterd AND TARGET crater)
       LABELS integration
       TIMEOUT 900)
   endforeach()
-  # It compares one worker against two: nothing else may run beside it.
-  if(TEST integration.test_throughput)
-    set_tests_properties(integration.test_throughput PROPERTIES RUN_SERIAL TRUE)
-  endif()
 endif()

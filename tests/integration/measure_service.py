@@ -45,7 +45,22 @@ def solver_wall_time(daemon, spec, watchers):
     return float(summary["wall_time"]), float(summary["time_output"]), int(info["sample_count"])
 
 
+def batch_wall_time(workers, jobs=20):
+    """Wall time of `jobs` small jobs on a daemon with `workers` workers."""
+    from service_testing import small
+
+    with LocalDaemon(workers=workers, threads_per_job=1) as daemon:
+        client = daemon.client()
+        started = time.monotonic()
+        ids = [client.submit(small(name=f"batch-{i}")) for i in range(jobs)]
+        for job in ids:
+            client.wait(job)
+        return time.monotonic() - started
+
+
 def main():
+    one, two = batch_wall_time(1), batch_wall_time(2)
+    print(f"20 small jobs: {one:.2f} s on one worker, {two:.2f} s on two ({one / two:.2f}x)")
     with LocalDaemon(workers=1, threads_per_job=1) as daemon:
         client = daemon.client()
         latencies = first_sample_latency(client, tiny(), 20)

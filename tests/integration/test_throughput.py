@@ -1,7 +1,7 @@
-"""Twenty small jobs: one worker runs them in submission order; two workers
-run them two at a time and finish sooner. Wall times are compared with each
-other, never with a fixed limit. The machine may be shared (CI, builds), so
-the comparison is repeated up to three times, alternating the two cases."""
+"""Twenty small jobs: one worker runs them in submission order, one at a
+time; two workers run them two at a time. What the second worker gains in
+wall time depends on the machine's load, so it is a benchmark figure
+(tests/integration/measure_service.py), not an assertion here."""
 import time
 
 from service_testing import small
@@ -34,17 +34,19 @@ def run_batch(daemons, workers, tag):
     return wall, starts, ends
 
 
-def test_twenty_jobs_in_order_and_two_workers_are_faster(daemons):
-    walls = []
-    for attempt in range(3):
-        wall_one, starts, ends = run_batch(daemons, 1, f"one-{attempt}")
-        for i in range(1, JOBS):
-            assert starts[i] >= ends[i - 1], f"job {i} started before job {i - 1} ended"
-        wall_two, starts, ends = run_batch(daemons, 2, f"two-{attempt}")
-        overlapping = sum(starts[i] < ends[i - 1] for i in range(1, JOBS))
-        assert overlapping > 0, "two workers never ran two jobs at once"
-        walls.append((wall_one, wall_two))
-        print(f"{JOBS} jobs: {wall_one:.2f} s with one worker, {wall_two:.2f} s with two")
-        if wall_two < wall_one:
-            return
-    raise AssertionError(f"two workers were never faster than one: {walls}")
+def most_at_once(starts, ends) -> int:
+    """The largest number of jobs running at one instant."""
+    events = sorted([(t, 1) for t in starts] + [(t, -1) for t in ends])
+    running = peak = 0
+    for _, change in events:
+        running += change
+        peak = max(peak, running)
+    return peak
+
+
+def test_twenty_jobs_in_order_one_at_a_time_or_two_at_a_time(daemons):
+    _, starts, ends = run_batch(daemons, 1, "one")
+    for i in range(1, JOBS):
+        assert starts[i] >= ends[i - 1], f"job {i} started before job {i - 1} ended"
+    _, starts, ends = run_batch(daemons, 2, "two")
+    assert most_at_once(starts, ends) == 2, "two workers must run two jobs at once, never more"
