@@ -23,3 +23,6 @@ add_test(NAME layering.core_includes
 
 # Fuzz harnesses and their replay of the seed corpus and past crashes (issue 12).
 add_subdirectory(fuzz)
+
+# The randomized stress sweep (issue 12): 20 seeded scenes in make test.
+add_subdirectory(stress)

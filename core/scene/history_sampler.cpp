@@ -79,7 +79,9 @@ HistoryRow HistorySampler::sample(Solver& solver, double wall_time) {
       target_mass += d.elements.alive[el] ? d.elements.mass[el] : 0.0;
   }
   set("time", solver.time());
-  set("dt", solver.dt());
+  // Once nothing is left to integrate (everything eroded) there is no step:
+  // 0, so that every history column stays finite.
+  set("dt", std::isfinite(solver.dt()) ? solver.dt() : 0.0);
   set("projectile_velocity", projectile_velocity());
   set("penetration_depth", penetration_depth());
   set("target_mass", s * target_mass);
