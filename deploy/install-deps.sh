@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages crater builds and runs with (DESIGN §1).
 # A no-op when every package is already present; otherwise needs root.
+#   install-deps.sh             what the build and `make test` need
+#   install-deps.sh container   also what the container test needs (podman,
+#                               buildah, debootstrap; tests/integration/test_deploy.py)
 set -euo pipefail
 
 packages=(
@@ -10,6 +13,9 @@ packages=(
   python3-grpcio python3-protobuf python3-h5py python3-numpy python3-matplotlib python3-pytest
   clang libfuzzer-14-dev libomp-dev
 )
+if [ "${1:-}" = "container" ]; then
+  packages+=(podman buildah debootstrap)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

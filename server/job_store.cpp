@@ -189,6 +189,11 @@ JobStore::JobStore(const std::filesystem::path& database) {
   execute("PRAGMA journal_mode=WAL");
   execute("PRAGMA synchronous=FULL");
   execute("PRAGMA foreign_keys=ON");
+  // 256 KiB of page cache: the store reads a row or a page of rows at a time
+  // and the OS caches the file; SQLite's default 2 MB only grows the
+  // daemon's RSS as jobs.db grows (the soak benchmark saw +10-18% over the
+  // first 1000 jobs with it, flat without).
+  execute("PRAGMA cache_size=-256");
   execute(kSchema);
   add_column_if_missing("resumed_from", "REAL");
 }

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <malloc.h>
+
 #include <random>
 
 #include "api/simulation.hpp"
@@ -301,6 +303,11 @@ void Scheduler::run(int worker, QueuedJob job) {
   } else {
     record_end(id, *job.log, result, result_path, seconds_since(started));
   }
+  built.reset();
+  // The model's memory back to the system, not kept by the allocator for a
+  // next job that may be far smaller: the daemon's footprint follows the
+  // jobs running now, not the largest one it ever ran.
+  malloc_trim(0);
   std::lock_guard lock(mutex_);
   running_.erase(id);
   logs_.erase(id);
