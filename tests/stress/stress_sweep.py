@@ -228,11 +228,16 @@ def main(argv=None) -> int:
     parser.add_argument("--seed", type=int, default=12)
     parser.add_argument("--wall-limit", type=float, default=300.0, help="seconds per scene before it is a hang")
     parser.add_argument("--report", type=pathlib.Path, help="write the markdown table here")
+    parser.add_argument("--only", nargs="*", default=None, help="run only these scenes (names), to look again")
     args = parser.parse_args(argv)
     crater = crater_binary()
+    # Spinning OpenMP threads on shared cores slow everything many times over.
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
     rows = []
     with tempfile.TemporaryDirectory(prefix="crater-stress-") as directory:
         for name, spec, threads in generate(args.seed, args.count):
+            if args.only is not None and name not in args.only:
+                continue
             row = run_scene(crater, name, spec, threads, pathlib.Path(directory), args.wall_limit)
             rows.append(row)
             flag = "PROBLEM " + "; ".join(row["problems"]) if row["problems"] else row.get("status", "?")
