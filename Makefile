@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 PYTHON := /usr/bin/python3
 
-.PHONY: deps build test demo bench clean
+.PHONY: deps build test demo bench sanitize fuzz clean
 
 deps:
 	@bash deploy/install-deps.sh
@@ -24,5 +24,15 @@ demo: build
 bench: build
 	@for b in $(BUILD_DIR)/bin/bench_*; do echo "== $$b"; $$b; done
 
+# ASan+UBSan (build-asan) and TSan (build-tsan) builds and their tests;
+# SANITIZE_SUBSET=all adds the long verification runs (tests/sanitize/run.sh).
+sanitize: deps
+	@JOBS=$(JOBS) bash tests/sanitize/run.sh
+
+# Each libFuzzer harness of tests/fuzz for FUZZ_SECONDS (clang, build-fuzz).
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	@JOBS=$(JOBS) bash tests/fuzz/run.sh $(FUZZ_SECONDS)
+
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) build-asan build-tsan build-fuzz
