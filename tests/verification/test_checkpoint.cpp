@@ -32,7 +32,8 @@ void expect_same_rows(const std::vector<HistoryRow>& a, const std::vector<Histor
 template <class T>
 void expect_same_bits(const std::vector<T>& a, const std::vector<T>& b, const char* what) {
   ASSERT_EQ(a.size(), b.size()) << what;
-  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(T)), 0) << what;
+  // memcmp of two empty vectors' null data pointers is undefined (UBSan).
+  if (!a.empty()) EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(T)), 0) << what;
 }
 
 void expect_same_fields(const FieldSnapshot& a, const FieldSnapshot& b) {
