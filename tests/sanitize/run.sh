@@ -24,10 +24,6 @@ not_core='^integration\.|^layering\.|^stress\.|^verification\.(cavity_expansion_
 # under ASan on 2 cores; 7.5 min for the whole core suite at -j2).
 slow='^(Velocities/PenetrationRange|PenetrationCrushedLayer|PenetrationSymmetry|TaylorBar)\.'
 slow+='|^PenetrationErosion\.OffNeverLosesMass$|^Checkpoint\.PenetrationWithActiveParticlesAndContactPairsContinuesBitwise$'
-# Known reports in files this change may not touch, left out until fixed:
-# - tests/verification/test_checkpoint.cpp expect_same_bits: memcmp(nullptr,
-#   nullptr, 0) on empty particle arrays of the Taylor bar (UBSan nonnull).
-known='^Checkpoint\.TaylorBarContinuesBitwise$'
 # The server tests: the real daemon and CLI driven by the integration tests
 # (not the throughput comparison, which is about speed, nor the container
 # test). The fast subset leaves out test_restart, whose jobs are killed and
@@ -35,10 +31,10 @@ known='^Checkpoint\.TaylorBarContinuesBitwise$'
 # TSan it outlasts ctest's 900 s limit, so it never runs there), and under
 # TSan test_full_disk too (4 min there; its error paths are ASan's).
 case $subset in
-  fast) core_exclude="$not_core|$slow|$known"
+  fast) core_exclude="$not_core|$slow"
         asan_server_tests='^integration\.test_(service|cli|full_disk)$'
         tsan_server_tests='^integration\.test_(service|cli)$' ;;
-  all)  core_exclude="$not_core|$known"
+  all)  core_exclude="$not_core"
         asan_server_tests='^integration\.test_(service|cli|full_disk|restart)$'
         tsan_server_tests='^integration\.test_(service|cli|full_disk)$' ;;
   *) echo "sanitize: SANITIZE_SUBSET must be fast or all" >&2; exit 2 ;;
