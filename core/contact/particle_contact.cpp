@@ -1,6 +1,7 @@
 #include "contact/particle_contact.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -33,9 +34,7 @@ ParticleContact::Hit ParticleContact::closest_face(const Domain& domain, double 
       c[2] += 0.25 * nd.z[q[k]];
     }
     // Outward normal from the diagonals (exact for a planar quad).
-    const double a[3] = {nd.x[q[2]] - nd.x[q[0]], nd.y[q[2]] - nd.y[q[0]], nd.z[q[2]] - nd.z[q[0]]};
-    const double b[3] = {nd.x[q[3]] - nd.x[q[1]], nd.y[q[3]] - nd.y[q[1]], nd.z[q[3]] - nd.z[q[1]]};
-    double n[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    std::array<double, 3> n = quad_diagonal_cross(nd.x, nd.y, nd.z, q);
     const double twice_area = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if (!(twice_area > 0.0)) continue;
     for (double& v : n) v /= twice_area;

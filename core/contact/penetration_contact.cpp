@@ -49,9 +49,7 @@ void collect_candidates(const Domain& domain, const SurfaceFaces& surface, const
       hi[d] = std::max({x[f[0]], x[f[1]], x[f[2]], x[f[3]]});
     }
     // Area from the diagonals (exact for a plane quadrilateral).
-    const double ax = nd.x[f[2]] - nd.x[f[0]], ay = nd.y[f[2]] - nd.y[f[0]], az = nd.z[f[2]] - nd.z[f[0]];
-    const double bx = nd.x[f[3]] - nd.x[f[1]], by = nd.y[f[3]] - nd.y[f[1]], bz = nd.z[f[3]] - nd.z[f[1]];
-    const double cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;
+    const auto [cx, cy, cz] = quad_diagonal_cross(nd.x, nd.y, nd.z, f);
     const double area = 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
     if (!(area > 0.0)) continue;
     const double element_depth = el.volume[surface.face_owner(face)] / area;

@@ -17,22 +17,12 @@
 #include <vector>
 
 #include "base/archive.hpp"
+#include "mesh/hex_faces.hpp"
 
 namespace crater {
 
 struct Body;
 struct Domain;
-
-// Corners of the six faces of a hexahedron (node order of core/mesh),
-// counter-clockwise seen from outside, so x_ξ × x_η points out.
-inline constexpr int kHexFaceCorners[6][4] = {
-    {0, 3, 2, 1},  // bottom, −ζ
-    {4, 5, 6, 7},  // top, +ζ
-    {0, 1, 5, 4},  // −η
-    {1, 2, 6, 5},  // +ξ
-    {2, 3, 7, 6},  // +η
-    {3, 0, 4, 7},  // −ξ
-};
 
 class SurfaceFaces {
  public:

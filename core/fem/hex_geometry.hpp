@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mesh/hex_faces.hpp"
+
 namespace crater {
 
 struct HexCoordinates {
@@ -44,9 +46,6 @@ inline constexpr int kNeighbours[8][6] = {
     {1, 2, 3, 4, 5, 7}, {2, 3, 0, 5, 6, 4}, {3, 0, 1, 6, 7, 5}, {0, 1, 2, 7, 4, 6},
     {7, 6, 5, 0, 3, 1}, {4, 7, 6, 1, 0, 2}, {5, 4, 7, 2, 1, 3}, {6, 5, 4, 3, 2, 0}};
 
-inline constexpr int kFaces[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4},
-                                     {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
-
 }  // namespace hex_detail
 
 inline void hex_volume_gradient(const HexCoordinates& c, HexGradient& g) {
@@ -65,10 +64,8 @@ inline double hex_volume(const HexCoordinates& c, const HexGradient& g) {
 // Largest face area, from the diagonals' cross product (exact for planar faces).
 inline double hex_largest_face_area(const HexCoordinates& c) {
   double largest = 0.0;
-  for (const auto& f : hex_detail::kFaces) {
-    const double ax = c.x[f[2]] - c.x[f[0]], ay = c.y[f[2]] - c.y[f[0]], az = c.z[f[2]] - c.z[f[0]];
-    const double bx = c.x[f[3]] - c.x[f[1]], by = c.y[f[3]] - c.y[f[1]], bz = c.z[f[3]] - c.z[f[1]];
-    const double nx = ay * bz - az * by, ny = az * bx - ax * bz, nz = ax * by - ay * bx;
+  for (const auto& f : kHexFaceCorners) {
+    const auto [nx, ny, nz] = quad_diagonal_cross(c.x, c.y, c.z, f);
     largest = std::max(largest, nx * nx + ny * ny + nz * nz);
   }
   return 0.5 * std::sqrt(largest);
