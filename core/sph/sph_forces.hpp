@@ -24,6 +24,7 @@
 // exactly negated terms (every factor is symmetric or exactly negated), so
 // the pair forces are equal and opposite up to the final multiplication by
 // m_i.
+#include <array>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -101,6 +102,60 @@ struct SphStateResult {
 
 namespace sph_detail {
 
+// One pair i–j inside the support 2h_ij: x_i − x_j, r², h_ij and ∇_i W_ij.
+struct Pair {
+  std::size_t j;
+  double dx, dy, dz, r2, hij, gx, gy, gz;
+};
+
+// Visits every neighbour j of entry i within 2h_ij, in list order: the one
+// pair loop of the momentum, continuity, velocity-gradient and energy sums.
+template <class Visit>
+inline void for_each_pair(const SphEntries& e, const NeighbourLists& lists, std::size_t i, Visit&& visit) {
+  const double xi = e.x[i], yi = e.y[i], zi = e.z[i], hi = e.h[i];
+  for (int n = lists.begin(i); n < lists.end(i); ++n) {
+    const std::size_t j = static_cast<std::size_t>(lists.neighbours[n]);
+    const double dx = xi - e.x[j], dy = yi - e.y[j], dz = zi - e.z[j];
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    const double hij = 0.5 * (hi + e.h[j]);
+    if (r2 >= 4.0 * hij * hij) continue;
+    const double f = sph_kernel::gradient_factor_pair(r2, hij);
+    visit(Pair{j, dx, dy, dz, r2, hij, f * dx, f * dy, f * dz});
+  }
+}
+
+// Monaghan's Π_ij, zero unless the pair approaches (v_ij·x_ij < 0);
+// minus_mu gets −μ_ij ≥ 0 then (0 otherwise), for the step's signal speed.
+inline double monaghan_viscosity(const SphEntries& e, std::size_t i, const Pair& q,
+                                 const SphControls& controls, double& minus_mu) {
+  const std::size_t j = q.j;
+  const double approach = (e.vx[i] - e.vx[j]) * q.dx + (e.vy[i] - e.vy[j]) * q.dy + (e.vz[i] - e.vz[j]) * q.dz;
+  minus_mu = 0.0;
+  if (!(approach < 0.0)) return 0.0;
+  const double mu = q.hij * approach / (q.r2 + controls.epsilon * q.hij * q.hij);
+  minus_mu = -mu;
+  return 2.0 * (-controls.alpha * 0.5 * (e.sound_speed[i] + e.sound_speed[j]) * mu + controls.beta * mu * mu) /
+         (e.density[i] + e.density[j]);
+}
+
+// The pair's traction (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij I)·∇_i W_ij; si is σ_i/ρ_i².
+inline std::array<double, 3> pair_traction(const double (&si)[6], const SphEntries& e, const Pair& q,
+                                           double pi) {
+  const std::size_t j = q.j;
+  const double a0 = si[0] + e.stress_over_rho2[0][j] - pi;
+  const double a1 = si[1] + e.stress_over_rho2[1][j] - pi;
+  const double a2 = si[2] + e.stress_over_rho2[2][j] - pi;
+  const double a3 = si[3] + e.stress_over_rho2[3][j];
+  const double a4 = si[4] + e.stress_over_rho2[4][j];
+  const double a5 = si[5] + e.stress_over_rho2[5][j];
+  return {a0 * q.gx + a3 * q.gy + a5 * q.gz, a3 * q.gx + a1 * q.gy + a4 * q.gz,
+          a5 * q.gx + a4 * q.gy + a2 * q.gz};
+}
+
+inline void gather_stress_over_rho2(const SphEntries& e, std::size_t i, double (&si)[6]) {
+  for (int c = 0; c < 6; ++c) si[c] = e.stress_over_rho2[c][i];
+}
+
 struct PairSums {
   double l[3][3] = {};         // velocity gradient
   double density_rate = 0.0;   // kg/m^3/s
@@ -111,19 +166,12 @@ struct PairSums {
 inline PairSums sum_pairs(const SphEntries& e, const NeighbourLists& lists, std::size_t i,
                           const SphControls& controls) {
   PairSums s;
-  const double xi = e.x[i], yi = e.y[i], zi = e.z[i];
   const double vxi = e.vx[i], vyi = e.vy[i], vzi = e.vz[i];
-  const double hi = e.h[i], ci = e.sound_speed[i], rhoi = e.density[i];
   double si[6];
-  for (int c = 0; c < 6; ++c) si[c] = e.stress_over_rho2[c][i];
-  for (int k = lists.begin(i); k < lists.end(i); ++k) {
-    const std::size_t j = static_cast<std::size_t>(lists.neighbours[k]);
-    const double dx = xi - e.x[j], dy = yi - e.y[j], dz = zi - e.z[j];
-    const double r2 = dx * dx + dy * dy + dz * dz;
-    const double hij = 0.5 * (hi + e.h[j]);
-    if (r2 >= 4.0 * hij * hij) continue;
-    const double f = sph_kernel::gradient_factor_pair(r2, hij);
-    const double gx = f * dx, gy = f * dy, gz = f * dz;
+  gather_stress_over_rho2(e, i, si);
+  for_each_pair(e, lists, i, [&](const Pair& q) {
+    const std::size_t j = q.j;
+    const double gx = q.gx, gy = q.gy, gz = q.gz;
     const double wx = e.vx[j] - vxi, wy = e.vy[j] - vyi, wz = e.vz[j] - vzi;  // v_j − v_i
     const double mj = e.mass[j];
     const double vj = e.volume[j];
@@ -131,26 +179,12 @@ inline PairSums sum_pairs(const SphEntries& e, const NeighbourLists& lists, std:
     s.l[1][0] += vj * wy * gx; s.l[1][1] += vj * wy * gy; s.l[1][2] += vj * wy * gz;
     s.l[2][0] += vj * wz * gx; s.l[2][1] += vj * wz * gy; s.l[2][2] += vj * wz * gz;
     s.density_rate -= mj * (wx * gx + wy * gy + wz * gz);
-    // v_ij·x_ij with v_ij = v_i − v_j = −w.
-    const double approach = -(wx * dx + wy * dy + wz * dz);
-    double pi = 0.0;
-    if (approach < 0.0) {
-      const double mu = hij * approach / (r2 + controls.epsilon * hij * hij);
-      pi = 2.0 * (-controls.alpha * 0.5 * (ci + e.sound_speed[j]) * mu + controls.beta * mu * mu) /
-           (rhoi + e.density[j]);
-      s.max_mu = std::max(s.max_mu, -mu);
-    }
-    const double a0 = si[0] + e.stress_over_rho2[0][j] - pi;
-    const double a1 = si[1] + e.stress_over_rho2[1][j] - pi;
-    const double a2 = si[2] + e.stress_over_rho2[2][j] - pi;
-    const double a3 = si[3] + e.stress_over_rho2[3][j];
-    const double a4 = si[4] + e.stress_over_rho2[4][j];
-    const double a5 = si[5] + e.stress_over_rho2[5][j];
-    const double ax = a0 * gx + a3 * gy + a5 * gz;
-    const double ay = a3 * gx + a1 * gy + a4 * gz;
-    const double az = a5 * gx + a4 * gy + a2 * gz;
+    double minus_mu;
+    const double pi = monaghan_viscosity(e, i, q, controls, minus_mu);
+    s.max_mu = std::max(s.max_mu, minus_mu);
+    const auto [ax, ay, az] = pair_traction(si, e, q, pi);
     s.energy_rate += 0.5 * mj * (wx * ax + wy * ay + wz * az);
-  }
+  });
   return s;
 }
 
