@@ -2,6 +2,16 @@
 
 namespace crater::defaults {
 
+FemControls fem_controls() {
+  FemControls c;
+  c.time_step_scale = kTimeStepScale;
+  c.hourglass_coefficient = kHourglassCoefficient;
+  c.hourglass = HourglassKind::viscous;
+  c.bulk_q1 = kBulkQ1;
+  c.bulk_q2 = kBulkQ2;
+  return c;
+}
+
 v1::Material table2_steel() {
   v1::Material m;
   m.set_density(7850.0);

@@ -1,6 +1,7 @@
 #pragma once
 // Every default of DESIGN §4 lives here, and nowhere else.
 #include "crater/v1/job.pb.h"
+#include "state/domain.hpp"
 
 namespace crater::defaults {
 
@@ -28,6 +29,10 @@ inline constexpr double kMinStepFraction = 1e-3;
 inline constexpr double kEnergyErrorLimit = 0.5;
 inline constexpr double kMaxMemoryGb = 8.0;
 inline constexpr double kHistoryInterval = 1e-6;             // s
+
+// The element numerics above, for a domain assembled before (or without)
+// a spec's numerics are applied.
+FemControls fem_controls();
 
 v1::Material table2_steel();
 v1::Material table1_concrete();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "scene/defaults.hpp"
 #include "scene/spec.hpp"
 #include "contact/penetration_contact.hpp"
 #include "contact/rigid_wall_contact.hpp"
@@ -110,6 +111,7 @@ std::vector<Material> assemble_domain(Domain& domain, const std::vector<BodyMesh
     all.append(b.mesh);
   }
   allocate_domain(domain, all.node_count(), all.connectivity);
+  domain.controls = defaults::fem_controls();
   auto& nd = domain.nodes;
   nd.x = all.x;
   nd.y = all.y;

@@ -68,11 +68,14 @@ struct Body {
 
 enum class HourglassKind { viscous, stiffness, physical };
 
+// The element numerics of a run. No defaults here: the scene fills them,
+// from the spec or from core/scene/defaults (defaults::fem_controls()),
+// the one home of every default number.
 struct FemControls {
-  double time_step_scale = 0.9;
-  double hourglass_coefficient = 0.1;
+  double time_step_scale = 0.0;
+  double hourglass_coefficient = 0.0;
   HourglassKind hourglass = HourglassKind::viscous;
-  double bulk_q1 = 1.5, bulk_q2 = 0.06;
+  double bulk_q1 = 0.0, bulk_q2 = 0.0;
 };
 
 // What erosion and conversion have taken out of the elements, whole model
