@@ -140,9 +140,9 @@ ResultSummary Simulation::Impl::summary(double wall_time) const {
                {"wall_time", wall_time},
                {"threads", static_cast<double>(threads)},
                // Whole problem, like every extensive output (DESIGN §2).
-               {"eroded_by_damage", model->domain.symmetry_factor * static_cast<double>(model->domain.erosion.eroded_by_damage)},
+               {"eroded_by_damage", model->domain.symmetry.factor() * static_cast<double>(model->domain.erosion.eroded_by_damage)},
                {"eroded_by_distortion",
-                model->domain.symmetry_factor * static_cast<double>(model->domain.erosion.eroded_by_distortion)},
+                model->domain.symmetry.factor() * static_cast<double>(model->domain.erosion.eroded_by_distortion)},
                {"time_elements", time_elements},
                {"time_contact", phase("contact")},
                {"time_sph_neighbours", phase("sph_neighbours")},
@@ -314,7 +314,7 @@ RunResult Simulation::run(const std::filesystem::path& result_path, RunObserver*
     }
     s.write_fields(*file);
     ResultAttributes attributes{spec_to_json(s.spec), std::string(to_string(s.result.status)), s.result.message,
-                                s.model->domain.symmetry_factor};
+                                s.model->domain.symmetry.factor()};
     file->commit(attributes, s.history, s.summary(s.elapsed()));
     if (checkpoints) {
       std::error_code ignored;

@@ -15,15 +15,16 @@ struct FaceEntry {
   int local;
 };
 
-// A face whose four nodes are all held normal to one coordinate plane and
-// lie in it: a symmetry plane of a quarter model, not a contact surface.
-// Returns the held direction (kFixX, kFixY, kFixZ) or 0.
-std::uint8_t plane_direction(const NodeArrays& nodes, const int* face, double tolerance) {
-  const std::uint8_t held = nodes.constraint[face[0]] & nodes.constraint[face[1]] &
-                            nodes.constraint[face[2]] & nodes.constraint[face[3]];
-  const std::vector<double>* coordinate[3] = {&nodes.x, &nodes.y, &nodes.z};
-  const std::uint8_t bit[3] = {kFixX, kFixY, kFixZ};
-  for (int d = 0; d < 3; ++d) {
+// A face whose four nodes are all held normal to one of the model's
+// symmetry planes and lie in it: a mirror, not a contact surface. Returns
+// the plane's normal direction (kFixX, kFixY) or 0.
+std::uint8_t plane_direction(const Domain& domain, const int* face, double tolerance) {
+  const NodeArrays& nodes = domain.nodes;
+  const std::uint8_t held = domain.symmetry.constraint_bits() & nodes.constraint[face[0]] &
+                            nodes.constraint[face[1]] & nodes.constraint[face[2]] & nodes.constraint[face[3]];
+  const std::vector<double>* coordinate[2] = {&nodes.x, &nodes.y};
+  const std::uint8_t bit[2] = {kFixX, kFixY};
+  for (int d = 0; d < 2; ++d) {
     if (!(held & bit[d])) continue;
     const std::vector<double>& c = *coordinate[d];
     const double lo = std::min({c[face[0]], c[face[1]], c[face[2]], c[face[3]]});
@@ -104,7 +105,7 @@ void SurfaceFaces::build(const Domain& domain, const Body& body) {
       if (e >= 0 && element_alive_[e]) ++live_owners_[f];
     }
     const int face = static_cast<int>(f);
-    mirror_[f] = plane_direction(nodes, keys_[f].data(), tolerance);
+    mirror_[f] = plane_direction(domain, keys_[f].data(), tolerance);
     if (live_owners_[f] == 1) add_exterior(face);
   }
   exposed_faces_.clear();

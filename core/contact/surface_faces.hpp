@@ -46,7 +46,7 @@ class SurfaceFaces {
   int find_face(std::array<int, 4> nodes) const;
   int live_owners(int face) const { return live_owners_[face]; }
   bool is_exterior(int face) const { return exterior_position_[face] >= 0; }
-  // kFixX, kFixY or kFixZ: the normal of the mirror plane the face lies in
+  // kFixX or kFixY: the normal of the symmetry plane the face lies in
   // (0 for any other face); the face's nodes in key order.
   std::uint8_t mirror_direction(int face) const { return mirror_[face]; }
   const std::array<int, 4>& face_key(int face) const { return keys_[face]; }

@@ -5,13 +5,11 @@
 
 namespace crater {
 
-SphCoupling::SphCoupling(const Domain& domain, int target_body, Material target_material, RigidWall wall,
-                         bool symmetry_x, bool symmetry_y)
+SphCoupling::SphCoupling(const Domain& domain, int target_body, Material target_material, RigidWall wall)
     : system_(domain.bodies[target_body].last_element - domain.bodies[target_body].first_element,
               [&] {
                 SphControls c;
-                c.symmetry_x = symmetry_x;
-                c.symmetry_y = symmetry_y;
+                c.symmetry = domain.symmetry;  // particles mirror where the elements do
                 return c;
               }()),
       material_(std::move(target_material)),

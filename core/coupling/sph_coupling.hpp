@@ -34,8 +34,7 @@ namespace crater {
 
 class SphCoupling final : public ErodedMatterSink {
  public:
-  SphCoupling(const Domain& domain, int target_body, Material target_material, RigidWall wall,
-              bool symmetry_x, bool symmetry_y);
+  SphCoupling(const Domain& domain, int target_body, Material target_material, RigidWall wall);
 
   SphSystem& system() { return system_; }
   const SphSystem& system() const { return system_; }

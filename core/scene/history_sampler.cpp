@@ -60,7 +60,7 @@ double HistorySampler::penetration_depth() const {
 
 HistoryRow HistorySampler::sample(Solver& solver, double wall_time) {
   const Domain& d = model_.domain;
-  const double s = d.symmetry_factor;
+  const double s = d.symmetry.factor();
   HistoryRow row{};
   auto set = [&row](std::string_view name, double value) { row[history_index(name)] = value; };
   const EnergyTerms e = solver.energies();
@@ -105,7 +105,7 @@ HistoryRow HistorySampler::sample(Solver& solver, double wall_time) {
 }
 
 void HistorySampler::set_budget(HistoryRow& row) const {
-  const double s = model_.domain.symmetry_factor;
+  const double s = model_.domain.symmetry.factor();
   auto set = [&row, s](std::string_view name, double value) { row[history_index(name)] = s * value; };
   if (const PenetrationContact* contact = model_.packages.contact) {
     set("impulse_nose_contact", contact->impulse().nose);

@@ -116,7 +116,7 @@ std::vector<Material> assemble_domain(Domain& domain, const std::vector<BodyMesh
   nd.x = all.x;
   nd.y = all.y;
   nd.z = all.z;
-  domain.symmetry_factor = quarter ? 4.0 : 1.0;
+  domain.symmetry = quarter ? SymmetryPlanes{true, true} : SymmetryPlanes{};
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     Body body;
     body.role = bodies[i].role;
@@ -136,13 +136,13 @@ std::vector<Material> assemble_domain(Domain& domain, const std::vector<BodyMesh
     for (std::size_t e = body.first_element; e < body.last_element; ++e)
       body.initial_mass += domain.elements.mass[e];
   }
-  if (quarter) {
+  if (domain.symmetry.x || domain.symmetry.y) {
     double extent = 0.0;
     for (std::size_t n = 0; n < nd.size(); ++n) extent = std::max({extent, std::abs(nd.x[n]), std::abs(nd.y[n])});
     const double tolerance = kSymmetryPlaneTolerance * extent;
     for (std::size_t n = 0; n < nd.size(); ++n) {
-      if (std::abs(nd.x[n]) <= tolerance) nd.constraint[n] |= kFixX;
-      if (std::abs(nd.y[n]) <= tolerance) nd.constraint[n] |= kFixY;
+      if (domain.symmetry.x && std::abs(nd.x[n]) <= tolerance) nd.constraint[n] |= kFixX;
+      if (domain.symmetry.y && std::abs(nd.y[n]) <= tolerance) nd.constraint[n] |= kFixY;
     }
   }
   return materials;
@@ -257,11 +257,10 @@ std::unique_ptr<Solver> make_solver(Model& model) {
   const int eroding = penetration ? model.target_body : model.projectile_body;
   std::shared_ptr<SphCoupling> sph;
   if (model.erosion == v1::EROSION_TO_SPH) {
-    const bool quarter = model.domain.symmetry_factor > 1.0;
     Material target_material;
     for (std::size_t p = 0; p < model.domain.parts.size(); ++p)
       if (model.domain.parts[p].body == eroding) target_material = model.materials[p];
-    sph = std::make_shared<SphCoupling>(model.domain, eroding, target_material, model.wall, quarter, quarter);
+    sph = std::make_shared<SphCoupling>(model.domain, eroding, target_material, model.wall);
     if (penetration) sph->contact_projectile(model.domain, model.projectile_body, model.friction);
     view.sph = sph.get();
     solver->add(std::make_unique<SphForcesPackage>(sph));

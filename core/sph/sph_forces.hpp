@@ -38,6 +38,7 @@
 #include "sph/kernel.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/particles.hpp"
+#include "state/domain.hpp"
 
 namespace crater {
 
@@ -53,8 +54,7 @@ struct SphControls {
   // built before the smoothing-length update still cover every pair after
   // it; h may change by at most this fraction per step.
   double search_skin = 0.05;
-  bool symmetry_x = false;  // mirror plane x = 0
-  bool symmetry_y = false;  // mirror plane y = 0
+  SymmetryPlanes symmetry;  // mirror images of particles near them
 };
 
 // Loops that only copy a few numbers per point (gathers, the leapfrog

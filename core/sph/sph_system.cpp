@@ -182,14 +182,14 @@ bool SphSystem::build_neighbours(std::string& message) {
   for (const int a : active_) add(a, 0, 0);
   for (const int b : candidates_) add(b, 0, 1);
   const std::size_t reals = unsorted_source_.size();
-  if (controls_.symmetry_x || controls_.symmetry_y) {
+  if (controls_.symmetry.x || controls_.symmetry.y) {
     for (std::size_t k = 0; k < reals; ++k) {
       const int s = unsorted_source_[k];
       const std::uint8_t bound = unsorted_bound_[k];
       // No partner (x_i ≥ 0) can reach an image farther than this from it.
       const double reach = (p.h[s] + h_max) * grow;
-      const bool near_x = controls_.symmetry_x && p.x[s] < reach;
-      const bool near_y = controls_.symmetry_y && p.y[s] < reach;
+      const bool near_x = controls_.symmetry.x && p.x[s] < reach;
+      const bool near_y = controls_.symmetry.y && p.y[s] < reach;
       if (near_x) add(s, kMirrorX, bound);
       if (near_y) add(s, kMirrorY, bound);
       if (near_x && near_y) add(s, kMirrorX | kMirrorY, bound);
@@ -250,7 +250,7 @@ long SphSystem::integrate_active(double dt_velocity, double dt_position) {
   const double start = omp_get_wtime();
   ParticleArrays& p = particles_;
   const long count = static_cast<long>(active_.size());
-  const bool mirror_x = controls_.symmetry_x, mirror_y = controls_.symmetry_y;
+  const bool mirror_x = controls_.symmetry.x, mirror_y = controls_.symmetry.y;
   long first_bad = std::numeric_limits<long>::max();
 #pragma omp parallel for schedule(static) reduction(min : first_bad) if (count > kParallelCopyThreshold)
   for (long k = 0; k < count; ++k) {

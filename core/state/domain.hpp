@@ -78,6 +78,19 @@ struct FemControls {
   double bulk_q1 = 0.0, bulk_q2 = 0.0;
 };
 
+// The model's mirror planes (x = 0 and y = 0 for a quarter model): the one
+// description of symmetry. The scene holds the nodes on them normal to the
+// plane, the contact treats faces lying in them as mirrors rather than
+// surfaces, SPH reflects particles in them, and every extensive output is
+// multiplied by factor().
+struct SymmetryPlanes {
+  bool x = false, y = false;
+  double factor() const { return (x ? 2.0 : 1.0) * (y ? 2.0 : 1.0); }
+  std::uint8_t constraint_bits() const {
+    return static_cast<std::uint8_t>((x ? kFixX : 0) | (y ? kFixY : 0));
+  }
+};
+
 // What erosion and conversion have taken out of the elements, whole model
 // (not multiplied by the symmetry factor).
 struct ErosionTotals {
@@ -94,7 +107,7 @@ struct Domain {
   std::vector<Body> bodies;
   FemControls controls;
   ErosionTotals erosion;
-  double symmetry_factor = 1.0;  // 4 for a quarter model
+  SymmetryPlanes symmetry;
 };
 
 // Every array and total of the domain, for checkpoints.

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   const int outer = side + 4;
   const std::size_t count = static_cast<std::size_t>(outer) * outer * (side + 2);
   SphControls controls;
-  controls.symmetry_x = controls.symmetry_y = false;
+  controls.symmetry = SymmetryPlanes{};
   SphSystem system(count, controls);
   ParticleArrays& p = system.particles();
   const double spacing = 1e-3, centre = 0.5 * side * spacing;

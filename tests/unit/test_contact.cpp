@@ -320,7 +320,7 @@ SymmetryRun symmetric_drop(bool quarter) {
     double p = 0.0;
     for (std::size_t n = domain.bodies[b].first_node; n < domain.bodies[b].last_node; ++n)
       p += domain.nodes.mass[n] * domain.nodes.vz[n];
-    (b == 0 ? r.projectile_momentum_z : r.target_momentum_z) = domain.symmetry_factor * p;
+    (b == 0 ? r.projectile_momentum_z : r.target_momentum_z) = domain.symmetry.factor() * p;
   }
   return r;
 }

@@ -285,8 +285,8 @@ SphSystem explicit_full_model(const SphSystem& half, bool mirror_y) {
 
 void expect_mirror_equals_full(bool mirror_y) {
   SphControls controls;
-  controls.symmetry_x = true;
-  controls.symmetry_y = mirror_y;
+  controls.symmetry.x = true;
+  controls.symmetry.y = mirror_y;
   SphSystem half = jittered_block(6, 13, 30.0, 5e7, 5, controls);
   SphSystem full = explicit_full_model(half, mirror_y);
   const double dt = 2e-8;
@@ -338,7 +338,7 @@ std::vector<double> run_with_threads(int threads) {
   // HJC concrete, converging velocities so that pressure, damage and
   // viscosity all act.
   SphControls controls;
-  controls.symmetry_x = true;  // mirror images in the parallel loops too
+  controls.symmetry.x = true;  // mirror images in the parallel loops too
   SphSystem system = jittered_block(22, 17, 0.0, 1e6, 6, controls);
   ParticleArrays& p = system.particles();
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -60,8 +60,8 @@ std::vector<std::set<Partner>> brute_force(const ParticleArrays& p, const SphCon
       if (p.state[j] == ParticleState::inactive) continue;
       if (p.state[i] == ParticleState::bound && p.state[j] == ParticleState::bound) continue;
       for (int mirror = 0; mirror < 4; ++mirror) {
-        if ((mirror & kMirrorX) && !c.symmetry_x) continue;
-        if ((mirror & kMirrorY) && !c.symmetry_y) continue;
+        if ((mirror & kMirrorX) && !c.symmetry.x) continue;
+        if ((mirror & kMirrorY) && !c.symmetry.y) continue;
         if (mirror == 0 && i == j) continue;
         const double xj = (mirror & kMirrorX) ? -p.x[j] : p.x[j];
         const double yj = (mirror & kMirrorY) ? -p.y[j] : p.y[j];
@@ -126,7 +126,7 @@ TEST(SphNeighbours, RandomCloudMatchesBruteForce) {
 TEST(SphNeighbours, ExactSupportWithoutSkinAndWithMirrorPlanes) {
   SphControls controls;
   controls.search_skin = 0.0;  // lists are then exactly the pairs with r < 2 h_ij
-  controls.symmetry_x = controls.symmetry_y = true;
+  controls.symmetry.x = controls.symmetry.y = true;
   SphSystem system = random_cloud(1200, controls, 11);
   ASSERT_TRUE(system.update_state(0.0, Material{kSteel}).ok());
   expect_equal_lists(system);

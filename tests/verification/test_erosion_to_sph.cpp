@@ -60,7 +60,7 @@ struct Block {
     body.material = to_material(resolve_spec(parse_spec_json(R"({"rigidWall": {}})")).rigid_wall().body().material());
     std::vector<Material> materials = assemble_domain(domain, {body}, false);
     solver = std::make_unique<Solver>(domain);
-    auto s = std::make_shared<SphCoupling>(domain, 0, materials[0], RigidWall{}, false, false);
+    auto s = std::make_shared<SphCoupling>(domain, 0, materials[0], RigidWall{});
     sph = s.get();
     auto e = std::make_unique<ElementErosion>(domain, std::vector<int>{0}, ErosionCriteria{});
     erosion = e.get();

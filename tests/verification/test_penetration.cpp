@@ -48,7 +48,7 @@ MassTrace trace_masses(const char* erosion) {
     return false;
   });
   const HistoryRow end = run.sample();
-  t.eroded_mass = d.symmetry_factor * dead_element_mass(d, target);
+  t.eroded_mass = d.symmetry.factor() * dead_element_mass(d, target);
   t.lost = run.value(end, "lost_mass");
   t.eroded = d.erosion.eroded_by_damage + d.erosion.eroded_by_distortion;
   return t;

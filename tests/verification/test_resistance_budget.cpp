@@ -46,7 +46,7 @@ double sum_over_target(const Model& model, const std::vector<double>& per_elemen
 // Returns the last row.
 HistoryRow expect_momentum_balance(const char* erosion) {
   ModelRunner run(coarse_shot(erosion, 2.5e-5));
-  const double s = run.model->domain.symmetry_factor, mass = projectile_mass(*run.model);
+  const double s = run.model->domain.symmetry.factor(), mass = projectile_mass(*run.model);
   const double v0 = run.value(run.sample(), "projectile_velocity");
   run.run_until(2.5e-5);
   const HistoryRow row = run.sample();
@@ -80,7 +80,7 @@ TEST(ResistanceBudget, TargetWorkAddsUpToTheInternalEnergyAndSitsUnderTheNose) {
   ModelRunner run(coarse_shot("EROSION_OFF", 2e-5));
   run.run_until(2e-5);
   const Model& m = *run.model;
-  const double s = m.domain.symmetry_factor;
+  const double s = m.domain.symmetry.factor();
   const HistoryRow row = run.sample();
   auto zones = [&](const char* kind) {
     return run.value(row, std::string("work_") + kind + "_near") + run.value(row, std::string("work_") + kind + "_far");

@@ -89,7 +89,7 @@ TEST(SphWave, ElasticCompressionFrontTravelsAtTheDilatationalSpeed) {
   const int reals = kLayers * kSide * kSide;
   const int images_per_layer = 3 * kSide * kSide;
   SphControls controls;
-  controls.symmetry_x = controls.symmetry_y = true;
+  controls.symmetry = SymmetryPlanes{true, true};
   SphSystem system(static_cast<std::size_t>(reals + kLayers * images_per_layer), controls);
   ParticleArrays& p = system.particles();
   std::vector<Image> images;
