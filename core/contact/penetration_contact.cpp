@@ -7,14 +7,13 @@
 #include <omp.h>
 
 #include "base/reductions.hpp"
+#include "contact/face_projection.hpp"
 #include "contact/penalty_law.hpp"
 
 namespace crater {
 
 namespace {
 
-// Parametric tolerance of "the projection lies on the face".
-constexpr double kOnFaceTolerance = 5e-3;
 // Distances equal to this fraction of the depth limit are ties (round-off
 // of coordinates is ~1e-16 of them).
 constexpr double kTieTolerance = 1e-10;
@@ -124,63 +123,6 @@ void bucket_candidates(Candidates& c) {
   c.cell_start[0] = 0;
 }
 
-struct Projection {
-  double xi = 0.0, eta = 0.0;
-  double gap = 0.0;  // m, (p − x(ξ,η))·n, negative inside
-  double normal[3] = {0, 0, 0};
-};
-
-// Closest point of the bilinear face to p by Gauss-Newton from the centre
-// (exact in one step for a parallelogram, a few for a warped face).
-// Returns false when it does not settle on the face's parametric square.
-bool project_on_face(const double p[3], const double x[4][3], Projection& out) {
-  double xi = 0.0, eta = 0.0;
-  double t_xi[3], t_eta[3], r[3];
-  for (int iteration = 0; iteration < 8; ++iteration) {
-    for (int d = 0; d < 3; ++d) {
-      t_xi[d] = 0.25 * ((1 - eta) * (x[1][d] - x[0][d]) + (1 + eta) * (x[2][d] - x[3][d]));
-      t_eta[d] = 0.25 * ((1 - xi) * (x[3][d] - x[0][d]) + (1 + xi) * (x[2][d] - x[1][d]));
-      const double point = 0.25 * ((1 - xi) * (1 - eta) * x[0][d] + (1 + xi) * (1 - eta) * x[1][d] +
-                                   (1 + xi) * (1 + eta) * x[2][d] + (1 - xi) * (1 + eta) * x[3][d]);
-      r[d] = p[d] - point;
-    }
-    const double a = t_xi[0] * t_xi[0] + t_xi[1] * t_xi[1] + t_xi[2] * t_xi[2];
-    const double b = t_xi[0] * t_eta[0] + t_xi[1] * t_eta[1] + t_xi[2] * t_eta[2];
-    const double c = t_eta[0] * t_eta[0] + t_eta[1] * t_eta[1] + t_eta[2] * t_eta[2];
-    const double g_xi = t_xi[0] * r[0] + t_xi[1] * r[1] + t_xi[2] * r[2];
-    const double g_eta = t_eta[0] * r[0] + t_eta[1] * r[1] + t_eta[2] * r[2];
-    const double det = a * c - b * b;
-    if (!(det > 0.0)) return false;
-    const double d_xi = (c * g_xi - b * g_eta) / det;
-    const double d_eta = (a * g_eta - b * g_xi) / det;
-    xi += d_xi;
-    eta += d_eta;
-    if (std::abs(xi) > 2.0 || std::abs(eta) > 2.0) return false;
-    if (std::abs(d_xi) + std::abs(d_eta) < 1e-10) break;
-  }
-  const double limit = 1.0 + kOnFaceTolerance;
-  if (std::abs(xi) > limit || std::abs(eta) > limit) return false;
-  xi = std::clamp(xi, -1.0, 1.0);
-  eta = std::clamp(eta, -1.0, 1.0);
-  for (int d = 0; d < 3; ++d) {
-    t_xi[d] = 0.25 * ((1 - eta) * (x[1][d] - x[0][d]) + (1 + eta) * (x[2][d] - x[3][d]));
-    t_eta[d] = 0.25 * ((1 - xi) * (x[3][d] - x[0][d]) + (1 + xi) * (x[2][d] - x[1][d]));
-    const double point = 0.25 * ((1 - xi) * (1 - eta) * x[0][d] + (1 + xi) * (1 - eta) * x[1][d] +
-                                 (1 + xi) * (1 + eta) * x[2][d] + (1 - xi) * (1 + eta) * x[3][d]);
-    r[d] = p[d] - point;
-  }
-  double n[3] = {t_xi[1] * t_eta[2] - t_xi[2] * t_eta[1], t_xi[2] * t_eta[0] - t_xi[0] * t_eta[2],
-                 t_xi[0] * t_eta[1] - t_xi[1] * t_eta[0]};
-  const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  if (!(length > 0.0)) return false;
-  for (double& component : n) component /= length;
-  out.xi = xi;
-  out.eta = eta;
-  out.gap = r[0] * n[0] + r[1] * n[1] + r[2] * n[2];
-  for (int d = 0; d < 3; ++d) out.normal[d] = n[d];
-  return true;
-}
-
 struct ContactLaw {
   double stiffness_scale, friction, dt;
   double previous_dt;                  // s, the step that brought the nodes to x_n
@@ -207,11 +149,7 @@ constexpr double kContinuingReach = 2.0;
 // face it penetrates, velocities v_{n−1/2}.
 void pair_force(const NodeArrays& nd, int slave, const Projection& proj, const ContactLaw& law,
                 Pair& pair) {
-  const double xi = proj.xi, eta = proj.eta;
-  pair.weight[0] = 0.25 * (1 - xi) * (1 - eta);
-  pair.weight[1] = 0.25 * (1 + xi) * (1 - eta);
-  pair.weight[2] = 0.25 * (1 + xi) * (1 + eta);
-  pair.weight[3] = 0.25 * (1 - xi) * (1 + eta);
+  bilinear_weights(proj, pair.weight);
   // Masses of the whole problem: a node on a mirror plane carries half (a
   // quarter on the axis) of its full-model mass, and min(m_s, m_f) must pick
   // the same mass in a quarter model as in the full one.

@@ -1,0 +1,31 @@
+#pragma once
+// The one projection of a point onto a contact face: the closest point of
+// the bilinear quadrilateral, its parameters (ξ, η), the signed gap along
+// the face's normal there and the corner weights. The node-to-segment
+// contact and the particle contact both use it.
+
+namespace crater {
+
+struct Projection {
+  double xi = 0.0, eta = 0.0;
+  double gap = 0.0;  // m, (p − x(ξ,η))·n, negative inside
+  double normal[3] = {0, 0, 0};
+};
+
+// Closest point of the bilinear face x (corners counter-clockwise seen from
+// outside, so n points out) to p, by Gauss-Newton from the centre (exact in
+// one step for a parallelogram, a few for a warped face). Returns false
+// when it does not settle on the face's parametric square (within a small
+// tolerance, then clamped onto it).
+bool project_on_face(const double p[3], const double x[4][3], Projection& out);
+
+// The bilinear shape functions at the projection: the share of each corner.
+inline void bilinear_weights(const Projection& proj, double (&w)[4]) {
+  const double xi = proj.xi, eta = proj.eta;
+  w[0] = 0.25 * (1 - xi) * (1 - eta);
+  w[1] = 0.25 * (1 + xi) * (1 - eta);
+  w[2] = 0.25 * (1 + xi) * (1 + eta);
+  w[3] = 0.25 * (1 - xi) * (1 + eta);
+}
+
+}  // namespace crater
