@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "contact/face_projection.hpp"
 #include "contact/penalty_law.hpp"
 
 namespace crater {
@@ -25,52 +26,35 @@ ParticleContact::Hit ParticleContact::closest_face(const Domain& domain, double 
   const NodeArrays& nd = domain.nodes;
   Hit best;
   double best_gap = std::numeric_limits<double>::infinity();
+  const double p[3] = {px, py, pz};
   for (const int f : faces_.exterior_faces()) {
     const int* q = faces_.face_nodes(f);
-    double c[3] = {0, 0, 0};
-    for (int k = 0; k < 4; ++k) {
-      c[0] += 0.25 * nd.x[q[k]];
-      c[1] += 0.25 * nd.y[q[k]];
-      c[2] += 0.25 * nd.z[q[k]];
-    }
-    // Outward normal from the diagonals (exact for a planar quad).
-    std::array<double, 3> n = quad_diagonal_cross(nd.x, nd.y, nd.z, q);
+    const std::array<double, 3> n = quad_diagonal_cross(nd.x, nd.y, nd.z, q);
     const double twice_area = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if (!(twice_area > 0.0)) continue;
-    for (double& v : n) v /= twice_area;
-    const double gap = (px - c[0]) * n[0] + (py - c[1]) * n[1] + (pz - c[2]) * n[2];
     // In contact within the thickness outside; at most a face size inside
     // (deeper hits come from the far side of the projectile).
     const double size = std::sqrt(0.5 * twice_area);
+    // A cheap cut first, on the mean plane through corner 0: a bilinear
+    // face departs from it by less than its size.
+    const double plane_gap = ((px - nd.x[q[0]]) * n[0] + (py - nd.y[q[0]]) * n[1] + (pz - nd.z[q[0]]) * n[2]) /
+                             twice_area;
+    if (plane_gap >= thickness + size || plane_gap < -2.0 * size) continue;
+    double x[4][3];
+    for (int k = 0; k < 4; ++k) {
+      x[k][0] = nd.x[q[k]];
+      x[k][1] = nd.y[q[k]];
+      x[k][2] = nd.z[q[k]];
+    }
+    Projection proj;
+    if (!project_on_face(p, x, proj)) continue;
+    const double gap = proj.gap;
     if (gap >= thickness || gap < -size || std::abs(gap) >= best_gap) continue;
-    // Projection inside the face: weights of the two triangles (0,1,2) and
-    // (0,2,3) on the face plane.
-    const double s[3] = {px - gap * n[0], py - gap * n[1], pz - gap * n[2]};
-    auto triangle = [&](int i0, int i1, int i2, double* w) {
-      const double e1[3] = {nd.x[q[i1]] - nd.x[q[i0]], nd.y[q[i1]] - nd.y[q[i0]], nd.z[q[i1]] - nd.z[q[i0]]};
-      const double e2[3] = {nd.x[q[i2]] - nd.x[q[i0]], nd.y[q[i2]] - nd.y[q[i0]], nd.z[q[i2]] - nd.z[q[i0]]};
-      const double r[3] = {s[0] - nd.x[q[i0]], s[1] - nd.y[q[i0]], s[2] - nd.z[q[i0]]};
-      const double d11 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2];
-      const double d12 = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
-      const double d22 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
-      const double r1 = r[0] * e1[0] + r[1] * e1[1] + r[2] * e1[2];
-      const double r2 = r[0] * e2[0] + r[1] * e2[1] + r[2] * e2[2];
-      const double det = d11 * d22 - d12 * d12;
-      if (!(det > 0.0)) return false;
-      const double u = (d22 * r1 - d12 * r2) / det, v = (d11 * r2 - d12 * r1) / det;
-      if (u < 0.0 || v < 0.0 || u + v > 1.0) return false;
-      w[i0] = 1.0 - u - v;
-      w[i1] = u;
-      w[i2] = v;
-      return true;
-    };
-    double w[4] = {0, 0, 0, 0};
-    if (!triangle(0, 1, 2, w) && !triangle(0, 2, 3, w)) continue;
     best_gap = std::abs(gap);
     best.face = f;
     best.depth = thickness - gap;
-    for (int k = 0; k < 3; ++k) best.normal[k] = n[k];
-    for (int k = 0; k < 4; ++k) best.weight[k] = w[k];
+    for (int k = 0; k < 3; ++k) best.normal[k] = proj.normal[k];
+    bilinear_weights(proj, best.weight);
   }
   return best;
 }
