@@ -12,6 +12,16 @@ struct Projection {
   double normal[3] = {0, 0, 0};
 };
 
+// The corners q of a face from the node arrays, as project_on_face takes them.
+template <class Nodes>
+inline void gather_face_corners(const Nodes& nd, const int* q, double (&x)[4][3]) {
+  for (int a = 0; a < 4; ++a) {
+    x[a][0] = nd.x[q[a]];
+    x[a][1] = nd.y[q[a]];
+    x[a][2] = nd.z[q[a]];
+  }
+}
+
 // Closest point of the bilinear face x (corners counter-clockwise seen from
 // outside, so n points out) to p, by Gauss-Newton from the centre (exact in
 // one step for a parallelogram, a few for a warped face). Returns false

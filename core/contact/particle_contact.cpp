@@ -41,11 +41,7 @@ ParticleContact::Hit ParticleContact::closest_face(const Domain& domain, double 
                              twice_area;
     if (plane_gap >= thickness + size || plane_gap < -2.0 * size) continue;
     double x[4][3];
-    for (int k = 0; k < 4; ++k) {
-      x[k][0] = nd.x[q[k]];
-      x[k][1] = nd.y[q[k]];
-      x[k][2] = nd.z[q[k]];
-    }
+    gather_face_corners(nd, q, x);
     Projection proj;
     if (!project_on_face(p, x, proj)) continue;
     const double gap = proj.gap;

@@ -243,11 +243,7 @@ void find_pair(const NodeArrays& nd, int slave, const SurfaceFaces& masters, con
           if (!inside) continue;
           const int* f = masters.face_nodes(c.faces[candidate]);
           double x[4][3];
-          for (int a = 0; a < 4; ++a) {
-            x[a][0] = nd.x[f[a]];
-            x[a][1] = nd.y[f[a]];
-            x[a][2] = nd.z[f[a]];
-          }
+          gather_face_corners(nd, f, x);
           Projection proj;
           if (!project_on_face(p, x, proj)) continue;
           const double distance = std::abs(proj.gap);
