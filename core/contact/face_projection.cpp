@@ -8,19 +8,26 @@ namespace crater {
 namespace {
 // Parametric tolerance of "the projection lies on the face".
 constexpr double kOnFaceTolerance = 5e-3;
+
+// The face's tangents x_ξ, x_η at (ξ, η) and the residual p − x(ξ, η).
+void tangents_and_residual(const double p[3], const double x[4][3], double xi, double eta, double* t_xi,
+                           double* t_eta, double* r) {
+  for (int d = 0; d < 3; ++d) {
+    t_xi[d] = 0.25 * ((1 - eta) * (x[1][d] - x[0][d]) + (1 + eta) * (x[2][d] - x[3][d]));
+    t_eta[d] = 0.25 * ((1 - xi) * (x[3][d] - x[0][d]) + (1 + xi) * (x[2][d] - x[1][d]));
+    const double point = 0.25 * ((1 - xi) * (1 - eta) * x[0][d] + (1 + xi) * (1 - eta) * x[1][d] +
+                                 (1 + xi) * (1 + eta) * x[2][d] + (1 - xi) * (1 + eta) * x[3][d]);
+    r[d] = p[d] - point;
+  }
+}
+
 }  // namespace
 
 bool project_on_face(const double p[3], const double x[4][3], Projection& out) {
   double xi = 0.0, eta = 0.0;
   double t_xi[3], t_eta[3], r[3];
   for (int iteration = 0; iteration < 8; ++iteration) {
-    for (int d = 0; d < 3; ++d) {
-      t_xi[d] = 0.25 * ((1 - eta) * (x[1][d] - x[0][d]) + (1 + eta) * (x[2][d] - x[3][d]));
-      t_eta[d] = 0.25 * ((1 - xi) * (x[3][d] - x[0][d]) + (1 + xi) * (x[2][d] - x[1][d]));
-      const double point = 0.25 * ((1 - xi) * (1 - eta) * x[0][d] + (1 + xi) * (1 - eta) * x[1][d] +
-                                   (1 + xi) * (1 + eta) * x[2][d] + (1 - xi) * (1 + eta) * x[3][d]);
-      r[d] = p[d] - point;
-    }
+    tangents_and_residual(p, x, xi, eta, t_xi, t_eta, r);
     const double a = t_xi[0] * t_xi[0] + t_xi[1] * t_xi[1] + t_xi[2] * t_xi[2];
     const double b = t_xi[0] * t_eta[0] + t_xi[1] * t_eta[1] + t_xi[2] * t_eta[2];
     const double c = t_eta[0] * t_eta[0] + t_eta[1] * t_eta[1] + t_eta[2] * t_eta[2];
@@ -39,13 +46,7 @@ bool project_on_face(const double p[3], const double x[4][3], Projection& out) {
   if (std::abs(xi) > limit || std::abs(eta) > limit) return false;
   xi = std::clamp(xi, -1.0, 1.0);
   eta = std::clamp(eta, -1.0, 1.0);
-  for (int d = 0; d < 3; ++d) {
-    t_xi[d] = 0.25 * ((1 - eta) * (x[1][d] - x[0][d]) + (1 + eta) * (x[2][d] - x[3][d]));
-    t_eta[d] = 0.25 * ((1 - xi) * (x[3][d] - x[0][d]) + (1 + xi) * (x[2][d] - x[1][d]));
-    const double point = 0.25 * ((1 - xi) * (1 - eta) * x[0][d] + (1 + xi) * (1 - eta) * x[1][d] +
-                                 (1 + xi) * (1 + eta) * x[2][d] + (1 - xi) * (1 + eta) * x[3][d]);
-    r[d] = p[d] - point;
-  }
+  tangents_and_residual(p, x, xi, eta, t_xi, t_eta, r);
   double n[3] = {t_xi[1] * t_eta[2] - t_xi[2] * t_eta[1], t_xi[2] * t_eta[0] - t_xi[0] * t_eta[2],
                  t_xi[0] * t_eta[1] - t_xi[1] * t_eta[0]};
   const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
