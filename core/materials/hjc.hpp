@@ -60,8 +60,6 @@ struct HjcMaterial {
   double k2;                     // Pa
   double k3;                     // Pa
 
-  // Table 1 of Kala & Husek 2016 (the HJC 1993 concrete constants, density 2400).
-
   // ---- equation of state ----------------------------------------------------
 
   double elastic_bulk_modulus() const { return p_crush / mu_crush; }
