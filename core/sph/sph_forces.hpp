@@ -38,7 +38,7 @@
 #include "sph/kernel.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/particles.hpp"
-#include "state/domain.hpp"
+#include "state/symmetry_planes.hpp"
 
 namespace crater {
 

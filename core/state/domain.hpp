@@ -8,15 +8,12 @@
 #include <vector>
 
 #include "base/archive.hpp"
+#include "state/symmetry_planes.hpp"
 
 
 namespace crater {
 
 enum class BodyRole : std::uint8_t { projectile, target };
-
-// Bit mask of velocity components held at their current value: zero on
-// symmetry planes, a prescribed velocity where a test drives the boundary.
-enum NodeConstraint : std::uint8_t { kFixX = 1, kFixY = 2, kFixZ = 4 };
 
 struct NodeArrays {
   std::vector<double> x, y, z;     // m, current position
@@ -76,19 +73,6 @@ struct FemControls {
   double hourglass_coefficient = 0.0;
   HourglassKind hourglass = HourglassKind::viscous;
   double bulk_q1 = 0.0, bulk_q2 = 0.0;
-};
-
-// The model's mirror planes (x = 0 and y = 0 for a quarter model): the one
-// description of symmetry. The scene holds the nodes on them normal to the
-// plane, the contact treats faces lying in them as mirrors rather than
-// surfaces, SPH reflects particles in them, and every extensive output is
-// multiplied by factor().
-struct SymmetryPlanes {
-  bool x = false, y = false;
-  double factor() const { return (x ? 2.0 : 1.0) * (y ? 2.0 : 1.0); }
-  std::uint8_t constraint_bits() const {
-    return static_cast<std::uint8_t>((x ? kFixX : 0) | (y ? kFixY : 0));
-  }
 };
 
 // What erosion and conversion have taken out of the elements, whole model
