@@ -4,7 +4,8 @@
 # package so that `import crater` works after `make build`.
 set(CRATER_PROTO_DIR ${PROJECT_SOURCE_DIR}/proto)
 set(CRATER_MESSAGE_PROTOS ${CRATER_PROTO_DIR}/crater/v1/job.proto)
-set(CRATER_SERVICE_PROTOS ${CRATER_PROTO_DIR}/crater/v1/service.proto)
+set(CRATER_SERVICE_PROTOS ${CRATER_PROTO_DIR}/crater/v1/service.proto
+                          ${CRATER_PROTO_DIR}/crater/v1/campaign.proto)
 set(CRATER_PROTO_OUT ${CMAKE_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${CRATER_PROTO_OUT})
 
@@ -14,7 +15,7 @@ target_include_directories(crater_proto PUBLIC ${CRATER_PROTO_OUT})
 protobuf_generate(TARGET crater_proto LANGUAGE cpp
   IMPORT_DIRS ${CRATER_PROTO_DIR} PROTOC_OUT_DIR ${CRATER_PROTO_OUT})
 
-if(EXISTS ${CRATER_SERVICE_PROTOS})
+if(EXISTS ${CRATER_PROTO_DIR}/crater/v1/service.proto)
   add_library(crater_service STATIC ${CRATER_SERVICE_PROTOS})
   target_link_libraries(crater_service PUBLIC crater_proto gRPC::grpc++)
   protobuf_generate(TARGET crater_service LANGUAGE cpp

@@ -6,6 +6,7 @@
 //   5 the daemon refused the call or could not be reached.
 #include <map>
 #include <string>
+#include <vector>
 
 #include "spec_input.hpp"
 
@@ -51,5 +52,21 @@ struct ListOptions {
 int list_command(const RemoteOptions& remote, const ListOptions& options);
 int cancel_command(const RemoteOptions& remote, const std::string& id, bool wait);
 int fetch_command(const RemoteOptions& remote, const std::string& id, const std::string& out);
+
+// `crater campaign` (DESIGN §6, Campaigns).
+struct CampaignOptions {
+  std::string study_path;
+  std::string out_dir;
+  std::vector<std::string> servers;  // daemon backend; empty = --server
+  std::string backend = "daemon";    // daemon | local
+  int max_in_flight = 0;             // points submitted at once; 0 = 2 per daemon
+  int retries = 1;                   // a failed point runs again this many times
+  double reattach_timeout = 300.0;   // s a daemon may be away before its points move
+  double poll_interval = 0.5;        // s between passes over the daemons
+  int threads = 0;                   // local backend: OpenMP threads (0 = the spec's)
+  bool dry_run = false;              // expand and validate, print the points, run nothing
+};
+int campaign_run(const RemoteOptions& remote, const CampaignOptions& options);
+int campaign_status(const RemoteOptions& remote, const std::string& dir);
 
 }  // namespace crater::cli

@@ -87,6 +87,37 @@ int main(int argc, char** argv) {
   fetch->add_option("id", id, "job id")->required();
   fetch->add_option("-o,--out", fetch_out, "output file")->required();
 
+  CampaignOptions campaign_options;
+  std::string campaign_dir;
+  auto* campaign = app.add_subcommand("campaign", "run a study of many jobs; status of one (DESIGN §6)");
+  campaign->require_subcommand(1);
+  auto* campaign_run_verb = campaign->add_subcommand("run", "run every point of STUDY.json into --out DIR; "
+                                                            "the same command again resumes");
+  campaign_run_verb->add_option("study", campaign_options.study_path, "study file (JSON)")->required();
+  campaign_run_verb->add_option("--out", campaign_options.out_dir, "campaign directory")->required();
+  std::vector<std::string> campaign_servers;
+  campaign_run_verb->add_option("--server", campaign_servers,
+                                "a daemon of the campaign, host:port (repeatable; default the global --server)");
+  campaign_run_verb->add_option("--backend", campaign_options.backend, "daemon or local")
+      ->check(CLI::IsMember({"daemon", "local"}))
+      ->capture_default_str();
+  campaign_run_verb->add_option("--max-in-flight", campaign_options.max_in_flight,
+                                "points submitted at once (0 = 2 per daemon)")
+      ->check(CLI::Range(0, 100000));
+  campaign_run_verb->add_option("--retries", campaign_options.retries, "runs again of a failed point")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
+  campaign_run_verb->add_option("--reattach-timeout", campaign_options.reattach_timeout,
+                                "s a daemon may be away before its points run elsewhere")
+      ->check(CLI::Range(0.0, 1e7))
+      ->capture_default_str();
+  campaign_run_verb->add_option("--threads", campaign_options.threads, "local backend: OpenMP threads")
+      ->check(CLI::Range(0, 1024));
+  campaign_run_verb->add_flag("--dry-run", campaign_options.dry_run,
+                              "expand and validate the study, print its points, run nothing");
+  auto* campaign_status_verb = campaign->add_subcommand("status", "the points of a campaign directory");
+  campaign_status_verb->add_option("dir", campaign_dir, "campaign directory")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -115,6 +146,12 @@ int main(int argc, char** argv) {
     }
     if (cancel->parsed()) return cancel_command(remote, id, cancel_wait);
     if (fetch->parsed()) return fetch_command(remote, id, fetch_out);
+    if (campaign_run_verb->parsed()) {
+      // Each --server given after the verb is one daemon of the campaign.
+      campaign_options.servers = campaign_servers;
+      return campaign_run(remote, campaign_options);
+    }
+    if (campaign_status_verb->parsed()) return campaign_status(remote, campaign_dir);
   } catch (const crater::SpecError& error) {
     std::fprintf(stderr, "crater: spec refused: %s\n", one_line(error.what()).c_str());
     return kSpecRefused;

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "connection.hpp"
 #include "json_text.hpp"
 #include "crater/v1/service.grpc.pb.h"
 #include "progress_line.hpp"
@@ -24,53 +25,6 @@ namespace crater::cli {
 namespace {
 
 using v1::JobState;
-
-std::string read_small_file(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw std::runtime_error("cannot read " + path);
-  std::string text(64 * 1024 + 1, '\0');
-  file.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(file.gcount()));
-  if (text.size() > 64 * 1024) throw std::runtime_error(path + " is too large");
-  return text;
-}
-
-std::string trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) return {};
-  return text.substr(first, text.find_last_not_of(" \t\r\n") - first + 1);
-}
-
-// A channel to the daemon plus the per-call metadata.
-class Connection {
- public:
-  explicit Connection(const RemoteOptions& options) : server_(options.server) {
-    if (!options.token_file.empty()) {
-      const std::string token = trim(read_small_file(options.token_file));
-      if (token.empty()) throw std::runtime_error("the token file " + options.token_file + " is empty");
-      authorization_ = "Bearer " + token;
-    }
-    std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
-    if (!options.tls_ca.empty()) {
-      grpc::SslCredentialsOptions ssl;
-      ssl.pem_root_certs = read_small_file(options.tls_ca);
-      credentials = grpc::SslCredentials(ssl);
-    }
-    stub_ = v1::CraterService::NewStub(grpc::CreateChannel(options.server, credentials));
-  }
-  v1::CraterService::Stub& stub() { return *stub_; }
-  // A context with the token and, for unary calls, a deadline.
-  void prepare(grpc::ClientContext& context, bool unary = true) const {
-    if (!authorization_.empty()) context.AddMetadata("authorization", authorization_);
-    if (unary) context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-  }
-  const std::string& server() const { return server_; }
-
- private:
-  std::string server_;
-  std::string authorization_;
-  std::unique_ptr<v1::CraterService::Stub> stub_;
-};
 
 const char* code_name(grpc::StatusCode code) {
   switch (code) {
@@ -395,63 +349,18 @@ int cancel_command(const RemoteOptions& remote, const std::string& id, bool wait
 
 int fetch_command(const RemoteOptions& remote, const std::string& id, const std::string& out) {
   Connection connection(remote);
-  grpc::ClientContext context;
-  connection.prepare(context, false);
-  v1::FetchResultRequest request;
-  request.set_id(id);
-  auto reader = connection.stub().FetchResult(&context, request);
-  const std::filesystem::path target(out);
-  const std::filesystem::path partial = target.string() + ".part";
-  std::ofstream file(partial, std::ios::binary | std::ios::trunc);
-  if (!file) {
-    std::fprintf(stderr, "crater: cannot write %s\n", partial.c_str());
-    return kLocalError;
-  }
-  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> digest(EVP_MD_CTX_new(), &EVP_MD_CTX_free);
-  EVP_DigestInit_ex(digest.get(), EVP_sha256(), nullptr);
-  v1::ResultChunk chunk;
-  std::uint64_t written = 0;
-  std::uint64_t total = 0;
-  std::string expected;
-  bool in_order = true;
-  while (reader->Read(&chunk)) {
-    if (chunk.offset() != written) in_order = false;
-    total = chunk.total_size();
-    expected = chunk.sha256();
-    file.write(chunk.data().data(), static_cast<std::streamsize>(chunk.data().size()));
-    EVP_DigestUpdate(digest.get(), chunk.data().data(), chunk.data().size());
-    written += chunk.data().size();
-  }
-  const grpc::Status status = reader->Finish();
-  file.close();
-  std::error_code ignored;
-  if (!status.ok()) {
-    std::filesystem::remove(partial, ignored);
-    return rpc_error(connection, status);
-  }
-  unsigned char bytes[EVP_MAX_MD_SIZE];
-  unsigned int length = 0;
-  EVP_DigestFinal_ex(digest.get(), bytes, &length);
-  std::string actual;
-  for (unsigned int i = 0; i < length; ++i) {
-    char pair[3];
-    std::snprintf(pair, sizeof pair, "%02x", bytes[i]);
-    actual += pair;
-  }
-  if (!file || !in_order || written != total || actual != expected) {
-    std::filesystem::remove(partial, ignored);
-    std::fprintf(stderr, "crater: the received result is damaged (%llu of %llu bytes, sha256 %s)\n",
-                 static_cast<unsigned long long>(written), static_cast<unsigned long long>(total),
-                 actual == expected ? "matches" : "differs");
+  const FetchOutcome outcome = fetch_to_file(connection, id, out);
+  if (!outcome.status.ok()) return rpc_error(connection, outcome.status);
+  if (!outcome.damage.empty()) {
+    std::fprintf(stderr, "crater: %s\n", outcome.damage.c_str());
     return kRpcError;
   }
-  std::filesystem::rename(partial, target);
   if (remote.json) {
     std::printf("{\"id\":%s,\"path\":%s,\"size\":%llu,\"sha256\":\"%s\"}\n", json_quote(id).c_str(),
-                json_quote(out).c_str(), static_cast<unsigned long long>(written), actual.c_str());
+                json_quote(out).c_str(), static_cast<unsigned long long>(outcome.bytes), outcome.sha256.c_str());
   } else {
-    std::printf("%s: %llu bytes, sha256 %s\n", out.c_str(), static_cast<unsigned long long>(written),
-                actual.c_str());
+    std::printf("%s: %llu bytes, sha256 %s\n", out.c_str(), static_cast<unsigned long long>(outcome.bytes),
+                outcome.sha256.c_str());
   }
   return kOk;
 }
