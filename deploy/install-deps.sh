@@ -10,7 +10,7 @@ packages=(
   build-essential cmake pkg-config
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libhdf5-dev libeigen3-dev libspdlog-dev libgtest-dev libcli11-dev libsqlite3-dev
-  python3-grpcio python3-protobuf python3-h5py python3-numpy python3-matplotlib python3-pytest
+  python3-grpcio python3-protobuf python3-h5py python3-numpy python3-matplotlib python3-pytest python3-pandas
   clang libfuzzer-14-dev libomp-dev
 )
 if [ "${1:-}" = "container" ]; then

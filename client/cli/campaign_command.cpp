@@ -4,6 +4,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -464,6 +467,21 @@ int campaign_run(const RemoteOptions& remote, const CampaignOptions& options) {
   write_results_csv(dir, record);
   table.draw(record);
   return summary_exit(record, remote.json);
+}
+
+int campaign_report(const std::string& dir) {
+  (void)read_record(dir);  // a clear error here for a directory that holds no campaign
+  // The tables and plots are drawn by the Python client from the directory
+  // alone (one implementation): python3 -m crater campaign report DIR.
+  const char* configured = std::getenv("CRATER_PYTHONPATH");
+  std::string path = configured && *configured ? configured : CRATER_PYTHON_DIR;
+  if (const char* existing = std::getenv("PYTHONPATH"); existing && *existing) path += std::string(":") + existing;
+  setenv("PYTHONPATH", path.c_str(), 1);
+  const char* python = "/usr/bin/python3";
+  std::fflush(stdout);
+  execl(python, python, "-m", "crater", "campaign", "report", dir.c_str(), static_cast<char*>(nullptr));
+  std::fprintf(stderr, "crater: cannot start %s for the report: %s\n", python, std::strerror(errno));
+  return kLocalError;
 }
 
 int campaign_status(const RemoteOptions& remote, const std::string& dir) {

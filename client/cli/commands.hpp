@@ -68,5 +68,7 @@ struct CampaignOptions {
 };
 int campaign_run(const RemoteOptions& remote, const CampaignOptions& options);
 int campaign_status(const RemoteOptions& remote, const std::string& dir);
+// DIR/report.md and the plots, drawn by `python3 -m crater campaign report`.
+int campaign_report(const std::string& dir);
 
 }  // namespace crater::cli

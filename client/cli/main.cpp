@@ -117,6 +117,10 @@ int main(int argc, char** argv) {
                               "expand and validate the study, print its points, run nothing");
   auto* campaign_status_verb = campaign->add_subcommand("status", "the points of a campaign directory");
   campaign_status_verb->add_option("dir", campaign_dir, "campaign directory")->required();
+  auto* campaign_report_verb =
+      campaign->add_subcommand("report", "DIR/report.md: the points' table and, for penetration studies, "
+                                         "depth against velocity with the Forrestal band (depth.png)");
+  campaign_report_verb->add_option("dir", campaign_dir, "campaign directory")->required();
 
   try {
     app.parse(argc, argv);
@@ -152,6 +156,7 @@ int main(int argc, char** argv) {
       return campaign_run(remote, campaign_options);
     }
     if (campaign_status_verb->parsed()) return campaign_status(remote, campaign_dir);
+    if (campaign_report_verb->parsed()) return campaign_report(campaign_dir);
   } catch (const crater::SpecError& error) {
     std::fprintf(stderr, "crater: spec refused: %s\n", one_line(error.what()).c_str());
     return kSpecRefused;

@@ -39,13 +39,7 @@ HISTORY_KEYS = ["time", "active_particles", "target_mass", "sph_mass", "lost_mas
 
 # ----------------------------------------------------------------------------- arguments
 
-def parse_velocities(text):
-    """'300:1400:100' (inclusive) or '300,500,800' -> list of floats."""
-    if ":" in text:
-        start, stop, step = (float(x) for x in text.split(":"))
-        count = int(round((stop - start) / step)) + 1
-        return [start + i * step for i in range(count)]
-    return [float(x) for x in text.split(",") if x]
+parse_velocities = forrestal.parse_velocities  # one parser of "300:1400:100" and "a,b,c"
 
 
 def parse_arguments(argv):

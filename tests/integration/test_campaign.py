@@ -161,3 +161,49 @@ def test_the_local_backend_runs_in_process_and_resumes(tmp_path):
     other = write_study(tmp_path / "o.json", "other", tiny(), sweep={"rigidWall.impactVelocity": [70]})
     refused = campaign("run", other, "--out", out, "--backend", "local")
     assert refused.returncode == 1 and "holds another study" in refused.stderr
+
+
+def coarse_shot(**top):
+    """The paper's shot into a 5 cm cube at 1.5 mm for 10 µs: a second a point."""
+    spec = {"penetration": {"target": {"box": {"sizeX": 0.05, "sizeY": 0.05, "sizeZ": 0.05}}},
+            "numerics": {"elementSize": 0.0015, "endTime": 1e-5}}
+    spec.update(top)
+    return spec
+
+
+def test_python_campaign_load_campaign_and_report(tmp_path):
+    import crater
+    import forrestal_reference
+
+    study = {"name": "py", "base": coarse_shot(),
+             "sweep": {"penetration.erosion": ["EROSION_OFF", "EROSION_DELETE"],
+                       "penetration.impactVelocity": [300, 800]}}
+    run = crater.Campaign(study, tmp_path / "out", backend="local", threads=1, crater=bin_path("crater"))
+    assert [p["point"] for p in run.points()] == ["p000", "p001", "p002", "p003"]
+    assert run.run(quiet=True) == 0
+    assert [p["state"] for p in run.status()["points"]] == ["POINT_SUCCEEDED"] * 4
+
+    table = crater.results.load_campaign(tmp_path / "out")
+    assert list(table["point"]) == ["p000", "p001", "p002", "p003"]
+    promised = {"point", "state", "penetration.erosion", "penetration.impactVelocity", "max_penetration_depth",
+                "wall_time", "grind_time_element", "end_reason", "forrestal_A", "forrestal_B", "forrestal_C",
+                "forrestal_D", "band_lower", "band_upper", "depth_over_band_lower", "attempts"}
+    assert promised <= set(table.columns)
+    # The readings are the reference formula's for the spec that ran (the paper's FSP).
+    row = table.iloc[1]
+    assert row["penetration.impactVelocity"] == 800
+    expected = forrestal_reference.readings(800.0)
+    for reading in "ABCD":
+        assert abs(row[f"forrestal_{reading}"] - expected[reading]) <= 1e-3 * expected[reading]
+    assert abs(row["depth_over_band_lower"] - row["max_penetration_depth"] / row["band_lower"]) < 1e-12
+
+    report = campaign("report", tmp_path / "out")
+    assert report.returncode == 0, report.stderr
+    text = (tmp_path / "out" / "report.md").read_text()
+    assert text.count("| p00") == 4 and "band_lower" in text
+    assert (tmp_path / "out" / "depth.png").stat().st_size > 1000
+
+    bad = crater.Campaign({"name": "bad", "sweep": {"penetration.impactVelocity": [0]}}, tmp_path / "bad",
+                          backend="local", crater=bin_path("crater"))
+    with pytest.raises(ValueError, match="p000"):
+        bad.points()

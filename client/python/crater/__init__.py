@@ -12,6 +12,7 @@ The gRPC part (Client) is imported on first use, so that `crater.results`
 and `python3 -m crater plot` work where only h5py and matplotlib are.
 """
 from . import results
+from .campaign import Campaign
 
 __all__ = [
     "Client",
@@ -24,9 +25,10 @@ __all__ = [
     "HISTORY_NAMES",
     "TERMINAL_STATES",
     "results",
+    "Campaign",
 ]
 
-_CLIENT_NAMES = set(__all__) - {"results"}
+_CLIENT_NAMES = set(__all__) - {"results", "Campaign"}
 
 
 def __getattr__(name):

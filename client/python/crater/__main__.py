@@ -1,4 +1,4 @@
-"""python3 -m crater plot R.h5 -o F.png | summary R.h5 [--json]"""
+"""python3 -m crater plot R.h5 -o F.png | summary R.h5 [--json] | campaign report DIR"""
 from __future__ import annotations
 
 import argparse
@@ -55,7 +55,23 @@ def main(argv=None) -> int:
     summary = verbs.add_parser("summary", help="the summary of a result file")
     summary.add_argument("result")
     summary.add_argument("--json", action="store_true", help="machine-readable")
+    campaign = verbs.add_parser("campaign", help="a campaign directory of `crater campaign run`")
+    campaign_verbs = campaign.add_subparsers(dest="campaign_verb", required=True)
+    campaign_report = campaign_verbs.add_parser("report", help="DIR/report.md and the depth plot with the band")
+    campaign_report.add_argument("dir")
+    campaign_report.add_argument("-o", "--output-dir", help="where to write (default DIR)")
     args = parser.parse_args(argv)
+
+    if args.verb == "campaign":
+        from .campaign import report
+
+        try:
+            for path in report(args.dir, args.output_dir):
+                print(path)
+        except (OSError, KeyError, ValueError) as error:
+            print(f"crater: cannot report on {args.dir}: {error}", file=sys.stderr)
+            return 1
+        return 0
 
     from . import results
 

@@ -87,3 +87,10 @@ def load(path: str | os.PathLike) -> Result:
         except ValueError:
             spec = {}
     return Result(path=os.fspath(path), history=history, summary=summary, spec=spec, attrs=attrs)
+
+
+def load_campaign(out_dir):
+    """One row per point of a campaign directory (a pandas.DataFrame); see crater.campaign."""
+    from .campaign import load_campaign as load
+
+    return load(out_dir)
