@@ -12,6 +12,7 @@ packages=(
   libhdf5-dev libeigen3-dev libspdlog-dev libgtest-dev libcli11-dev libsqlite3-dev
   python3-grpcio python3-protobuf python3-h5py python3-numpy python3-matplotlib python3-pytest python3-pandas
   clang libfuzzer-14-dev libomp-dev
+  slurm-wlm munge
 )
 if [ "${1:-}" = "container" ]; then
   packages+=(podman buildah debootstrap)

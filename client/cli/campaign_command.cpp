@@ -1,7 +1,11 @@
 // `crater campaign run | status` (DESIGN §6, Campaigns): every point of a
 // study over one or more daemons or in this process, a live table, and a
 // directory that a rerun resumes.
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
 
 #include <atomic>
 #include <cerrno>
@@ -18,6 +22,7 @@
 #include "campaign_record.hpp"
 #include "commands.hpp"
 #include "connection.hpp"
+#include "io/result_summary.hpp"
 #include "json_text.hpp"
 
 namespace crater::cli {
@@ -89,6 +94,21 @@ void record_failure(v1::CampaignPoint& point, const std::string& message, int re
   point.set_state(static_cast<int>(point.failures()) > retries ? v1::POINT_FAILED : v1::POINT_PENDING);
 }
 
+// A new attempt of the point is with the backend under this id.
+void mark_submitted(v1::CampaignPoint& point, const std::string& server, const std::string& id) {
+  point.set_server(server);
+  point.set_job_id(id);
+  point.set_attempts(point.attempts() + 1);
+  point.set_state(v1::POINT_SUBMITTED);
+  point.set_progress(0.0);
+}
+
+int count_in_flight(const v1::CampaignRecord& record) {
+  int count = 0;
+  for (const auto& point : record.points()) count += point.state() == v1::POINT_SUBMITTED;
+  return count;
+}
+
 v1::JobSpec labelled_spec(const Study& study, const v1::CampaignPoint& point, const std::string& tag) {
   for (const StudyPoint& candidate : study.points) {
     if (candidate.name != point.name()) continue;
@@ -142,11 +162,7 @@ class DaemonBackend {
     return options_.max_in_flight > 0 ? options_.max_in_flight : 2 * static_cast<int>(daemons_.size());
   }
 
-  int in_flight() const {
-    int count = 0;
-    for (const auto& point : record_.points()) count += point.state() == v1::POINT_SUBMITTED;
-    return count;
-  }
+  int in_flight() const { return count_in_flight(record_); }
 
   static bool lost(const grpc::Status& status) {
     return status.error_code() == grpc::StatusCode::UNAVAILABLE ||
@@ -306,11 +322,7 @@ class DaemonBackend {
       return true;
     }
     if (!status.ok()) return false;
-    point.set_server(best);
-    point.set_job_id(job.id());
-    point.set_attempts(point.attempts() + 1);
-    point.set_state(v1::POINT_SUBMITTED);
-    point.set_progress(0.0);
+    mark_submitted(point, best, job.id());
     return true;
   }
 
@@ -321,6 +333,151 @@ class DaemonBackend {
   std::string tag_;
   std::map<std::string, Daemon> daemons_;
   std::map<std::string, Clock::time_point> away_;  // point -> when its daemon stopped answering
+};
+
+// --- the Slurm backend -----------------------------------------------------
+
+// `command` with its arguments single-quoted for the shell; stdout into
+// `out`. Returns the exit status (-1 if it could not start).
+int capture(const std::vector<std::string>& command, std::string& out) {
+  std::string line;
+  for (const auto& word : command) {
+    std::string quoted = "'";
+    for (const char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += quoted + "' ";
+  }
+  line += "2>&1";
+  out.clear();
+  FILE* pipe = popen(line.c_str(), "r");
+  if (!pipe) return -1;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
+  const int status = pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string last_line(const std::filesystem::path& path) {
+  std::ifstream file(path);
+  std::string line, last;
+  while (std::getline(file, line)) {
+    // crater run's progress line redraws with \r: keep what follows the last one.
+    const auto cut = line.rfind('\r');
+    if (cut != std::string::npos) line = line.substr(cut + 1);
+    if (!line.empty()) last = line;
+  }
+  return last;
+}
+
+// Each point is an `sbatch` of `crater run` (DESIGN §6), followed with
+// `squeue` and `scontrol show job` (accounting, and so sacct, is optional on
+// a cluster; scontrol knows a finished job for MinJobAge).
+class SlurmBackend {
+ public:
+  SlurmBackend(const CampaignOptions& options, const std::filesystem::path& dir, const Study& study,
+               v1::CampaignRecord& record)
+      : options_(options), dir_(std::filesystem::absolute(dir)), study_(study), record_(record),
+        tag_(directory_tag(dir)), crater_(std::filesystem::read_symlink("/proc/self/exe")) {
+    std::filesystem::create_directories(dir_ / "slurm");
+    std::filesystem::create_directories(dir_ / "results");
+  }
+
+  bool step() {
+    bool changed = false;
+    for (auto& point : *record_.mutable_points())
+      if (point.state() == v1::POINT_SUBMITTED) changed |= follow(point);
+    for (auto& point : *record_.mutable_points()) {
+      if (point.state() != v1::POINT_PENDING || in_flight() >= max_in_flight()) continue;
+      changed |= adopt(point) || submit(point);
+    }
+    return changed;
+  }
+
+ private:
+  std::string job_name(const std::string& point) const { return "crater-" + tag_ + "-" + point; }
+  std::filesystem::path log_of(const std::string& point) const { return dir_ / "slurm" / (point + ".log"); }
+
+  int max_in_flight() const { return options_.max_in_flight > 0 ? options_.max_in_flight : 64; }
+  int in_flight() const { return count_in_flight(record_); }
+
+  // "PENDING", "RUNNING", "COMPLETED", ... or empty when Slurm no longer knows the job.
+  std::string job_state(const std::string& id, std::string& exit_code) {
+    std::string out;
+    if (capture({"scontrol", "show", "job", "-o", id}, out) != 0) return {};
+    auto field = [&](const std::string& key) {
+      const auto at = out.find(key + "=");
+      if (at == std::string::npos) return std::string();
+      const auto start = at + key.size() + 1;
+      return out.substr(start, out.find_first_of(" \n", start) - start);
+    };
+    exit_code = field("ExitCode");
+    return field("JobState");
+  }
+
+  bool follow(v1::CampaignPoint& point) {
+    std::string exit_code;
+    const std::string state = job_state(point.job_id(), exit_code);
+    static const std::vector<std::string> running = {"PENDING", "CONFIGURING", "RUNNING", "COMPLETING",
+                                                     "SUSPENDED", "REQUEUED", "RESIZING"};
+    if (std::find(running.begin(), running.end(), state) != running.end()) return false;
+    const bool result = std::filesystem::exists(result_path(dir_, point.name()));
+    if ((state == "COMPLETED" || state.empty()) && result) {
+      point.set_state(v1::POINT_SUCCEEDED);
+      point.set_result("results/" + point.name() + ".h5");
+      point.set_progress(1.0);
+      try {
+        const SummaryFigures figures = read_result_summary(result_path(dir_, point.name()).string());
+        if (figures.numbers.count("max_penetration_depth")) point.set_depth(figures.numbers.at("max_penetration_depth"));
+      } catch (const std::exception&) {
+      }
+      return true;
+    }
+    const std::string why = state.empty() ? "the Slurm job is gone and left no result"
+                                          : "Slurm job " + state + " (exit " + exit_code + ")";
+    record_failure(point, why + ": " + last_line(log_of(point.name())), options_.retries);
+    return true;
+  }
+
+  // A job of this point still queued or running: a crash between sbatch and
+  // saving the record left it unrecorded.
+  bool adopt(v1::CampaignPoint& point) {
+    std::string out;
+    if (capture({"squeue", "-h", "-n", job_name(point.name()), "-o", "%i"}, out) != 0) return false;
+    const std::string id = out.substr(0, out.find_first_of(" \n"));
+    if (id.empty()) return false;
+    point.set_server("slurm");
+    point.set_job_id(id);
+    point.set_state(v1::POINT_SUBMITTED);
+    return true;
+  }
+
+  bool submit(v1::CampaignPoint& point) {
+    const std::filesystem::path spec = dir_ / "slurm" / (point.name() + ".json");
+    {
+      std::ofstream file(spec, std::ios::trunc);
+      file << spec_to_json(labelled_spec(study_, point, tag_));
+      if (!file.flush()) throw std::runtime_error("cannot write " + spec.string());
+    }
+    std::vector<std::string> command = {"sbatch", "--parsable", "--job-name=" + job_name(point.name()),
+                                        "--output=" + log_of(point.name()).string()};
+    if (options_.threads > 0) command.push_back("--cpus-per-task=" + std::to_string(options_.threads));
+    command.push_back("--wrap=exec '" + crater_.string() + "' run --spec '" + spec.string() + "' --out '" +
+                      result_path(dir_, point.name()).string() + "'" +
+                      (options_.threads > 0 ? " --threads " + std::to_string(options_.threads) : ""));
+    std::string out;
+    if (capture(command, out) != 0) {
+      point.set_message("sbatch: " + one_line(out));
+      return true;  // tried again next pass; the message tells the table why
+    }
+    mark_submitted(point, "slurm", out.substr(0, out.find_first_of(";\n")));
+    return true;
+  }
+
+  const CampaignOptions& options_;
+  std::filesystem::path dir_;
+  const Study& study_;
+  v1::CampaignRecord& record_;
+  std::string tag_;
+  std::filesystem::path crater_;
 };
 
 // --- the local backend -----------------------------------------------------
@@ -413,6 +570,22 @@ int summary_exit(const v1::CampaignRecord& record, bool json) {
   return failed > 0 ? kJobFailed : kOk;
 }
 
+// Passes over a backend until every point has ended or Ctrl-C; the record
+// and the CSV are rewritten whenever a pass changed something.
+template <class Backend>
+void follow_until_done(Backend& backend, const std::filesystem::path& dir, v1::CampaignRecord& record,
+                       Table& table, double poll_interval) {
+  while (!g_interrupted) {
+    if (backend.step()) {
+      save_record(dir, record);
+      write_results_csv(dir, record);
+    }
+    table.draw(record);
+    if (all_done(record)) break;
+    std::this_thread::sleep_for(std::chrono::duration<double>(poll_interval));
+  }
+}
+
 }  // namespace
 
 int campaign_run(const RemoteOptions& remote, const CampaignOptions& options) {
@@ -449,17 +622,12 @@ int campaign_run(const RemoteOptions& remote, const CampaignOptions& options) {
         write_results_csv(dir, record);
       }
     }
+  } else if (options.backend == "slurm") {
+    SlurmBackend backend(options, dir, study, record);
+    follow_until_done(backend, dir, record, table, options.poll_interval);
   } else {
     DaemonBackend backend(remote, options, dir, study, record);
-    while (!g_interrupted) {
-      if (backend.step()) {
-        save_record(dir, record);
-        write_results_csv(dir, record);
-      }
-      table.draw(record);
-      if (all_done(record)) break;
-      std::this_thread::sleep_for(std::chrono::duration<double>(options.poll_interval));
-    }
+    follow_until_done(backend, dir, record, table, options.poll_interval);
   }
   std::signal(SIGINT, previous_int);
   std::signal(SIGTERM, previous_term);

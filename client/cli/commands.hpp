@@ -58,7 +58,7 @@ struct CampaignOptions {
   std::string study_path;
   std::string out_dir;
   std::vector<std::string> servers;  // daemon backend; empty = --server
-  std::string backend = "daemon";    // daemon | local
+  std::string backend = "daemon";    // daemon | slurm | local
   int max_in_flight = 0;             // points submitted at once; 0 = 2 per daemon
   int retries = 1;                   // a failed point runs again this many times
   double reattach_timeout = 300.0;   // s a daemon may be away before its points move

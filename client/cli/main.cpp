@@ -98,8 +98,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> campaign_servers;
   campaign_run_verb->add_option("--server", campaign_servers,
                                 "a daemon of the campaign, host:port (repeatable; default the global --server)");
-  campaign_run_verb->add_option("--backend", campaign_options.backend, "daemon or local")
-      ->check(CLI::IsMember({"daemon", "local"}))
+  campaign_run_verb->add_option("--backend", campaign_options.backend, "daemon, slurm or local")
+      ->check(CLI::IsMember({"daemon", "slurm", "local"}))
       ->capture_default_str();
   campaign_run_verb->add_option("--max-in-flight", campaign_options.max_in_flight,
                                 "points submitted at once (0 = 2 per daemon)")
@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
                                 "s a daemon may be away before its points run elsewhere")
       ->check(CLI::Range(0.0, 1e7))
       ->capture_default_str();
-  campaign_run_verb->add_option("--threads", campaign_options.threads, "local backend: OpenMP threads")
+  campaign_run_verb->add_option("--threads", campaign_options.threads, "local and slurm backends: OpenMP threads per point (slurm: --cpus-per-task)")
       ->check(CLI::Range(0, 1024));
   campaign_run_verb->add_flag("--dry-run", campaign_options.dry_run,
                               "expand and validate the study, print its points, run nothing");
