@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 PYTHON := /usr/bin/python3
 
-.PHONY: deps build test demo bench sanitize fuzz clean
+.PHONY: deps build test demo bench paper sanitize fuzz clean
 
 deps:
 	@bash deploy/install-deps.sh
@@ -23,6 +23,20 @@ demo: build
 
 bench: build
 	@for b in $(BUILD_DIR)/bin/bench_*; do echo "== $$b"; $$b; done
+
+# The paper's evidence as campaigns on a local daemon (tests/paper/make_paper.py):
+# docs/paper-reproduction.md at the default mesh (hours); QUICK=1 a coarse mesh in a
+# few minutes into out/paper-quick (PAPER_OUT overrides either). Resumes when run again.
+ifeq ($(QUICK),1)
+PAPER_OUT ?= out/paper-quick
+PAPER_FLAGS := --quick
+else
+PAPER_OUT ?= docs
+PAPER_FLAGS :=
+endif
+paper: build
+	CRATER_BIN=$(CURDIR)/$(BUILD_DIR)/bin $(PYTHON) tests/paper/make_paper.py $(PAPER_FLAGS) --out $(PAPER_OUT)
+	$(PYTHON) tests/paper/check_paper.py $(PAPER_OUT)
 
 # ASan+UBSan (build-asan) and TSan (build-tsan) builds and their tests;
 # SANITIZE_SUBSET=all adds the long verification runs (tests/sanitize/run.sh).

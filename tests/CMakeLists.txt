@@ -26,3 +26,6 @@ add_subdirectory(fuzz)
 
 # The randomized stress sweep (issue 12): 20 seeded scenes in make test.
 add_subdirectory(stress)
+
+# The paper's figures on a coarse mesh (issue 13).
+add_subdirectory(paper)

@@ -158,14 +158,14 @@ def report(out_dir, output_dir=None) -> list:
         lines.append("| " + " | ".join(cells) + " |")
     written = []
     if "band_lower" in table and table["band_lower"].notna().any():
-        written.append(_depth_plot(table, output_dir / "depth.png"))
+        written.append(depth_plot(table, output_dir / "depth.png"))
         lines += ["", f"![depth against velocity]({written[-1].name})"]
     markdown = output_dir / "report.md"
     markdown.write_text("\n".join(lines) + "\n")
     return [markdown, *written]
 
 
-def _depth_plot(table, path):
+def depth_plot(table, path):
     import matplotlib
 
     matplotlib.use("Agg")
