@@ -6,6 +6,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "io/result_summary.hpp"
+
 namespace crater::cli {
 
 std::string read_small_file(const std::string& path) {
@@ -78,6 +80,11 @@ FetchOutcome fetch_to_file(Connection& connection, const std::string& id, const 
     return outcome;
   }
   std::filesystem::rename(partial, out);
+  try {
+    write_xdmf_beside(out.string());  // DESIGN §5: ParaView opens what a fetch leaves
+  } catch (const std::exception&) {
+    // The result itself is whole and checked; a missing XDMF costs only the viewer.
+  }
   return outcome;
 }
 

@@ -16,4 +16,9 @@ struct SummaryFigures {
 // it cannot be opened or has no /summary.
 SummaryFigures read_result_summary(const std::string& path);
 
+// Writes the XDMF beside a result file from its /fields (DESIGN §5: every
+// tool that leaves a result where a user opens it writes one). Throws
+// std::runtime_error naming the file if it cannot be read.
+void write_xdmf_beside(const std::string& path);
+
 }  // namespace crater

@@ -116,6 +116,13 @@ def test_six_points_over_two_daemons_end_exactly_once_through_sigint_and_a_kille
     assert sorted(succeeded_points([restarted, second])) == ["p%03d" % i for i in range(6)]
     for point in final["points"]:
         assert (out / point["result"]).is_file()
+    # DESIGN §5: a campaign's results/ has the XDMF beside each file, the one `crater run` writes.
+    spec = tmp_path / "p000.json"
+    spec.write_text(json.dumps(dict(long(), rigidWall=dict(long()["rigidWall"], impactVelocity=60))))
+    local = tmp_path / "local" / "p000.h5"
+    local.parent.mkdir()
+    subprocess.run([bin_path("crater"), "run", "--spec", spec, "--out", local], check=True, capture_output=True)
+    assert (out / "results" / "p000.xdmf").read_text() == (local.parent / "p000.xdmf").read_text()
     rows = list(csv.DictReader((out / "results.csv").open()))
     assert [row["point"] for row in rows] == ["p%03d" % i for i in range(6)]
     assert {"rigidWall.impactVelocity", "wall_time", "cycles", "end_reason"} <= set(rows[0])
