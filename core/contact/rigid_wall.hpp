@@ -29,8 +29,14 @@ struct WallForce {
   double fx = 0.0, fy = 0.0, fz = 0.0;
 };
 
-// Force of the wall on one node at position z with velocity (vx, vy) at the
-// previous half step, mass m, over step dt.
+// Force of the wall on one point at position z, mass m. (vx, vy) is the
+// sliding velocity the friction acts against and dt the step over which it
+// would stop it. A node passes its trial velocity v_{n−1/2} + Δt_v f/m, f
+// being every other force of this step, with Δt_v: sticking friction then
+// stops exactly what would slide, with the other forces included. Acting on
+// v_{n−1/2} alone, stick friction is an explicit damper with λΔt = 1, which
+// added to the viscous hourglass damping (λΔt up to 1.6 in a sound element)
+// passes the explicit limit λΔt ≤ 2 and blows up (tests/stress/README.md).
 inline WallForce rigid_wall_force(const RigidWall& wall, double z, double vx, double vy,
                                   double mass, double dt) {
   WallForce f;

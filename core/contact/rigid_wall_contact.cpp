@@ -22,9 +22,14 @@ void RigidWallContact::add_forces(State& state) {
   pressed_.clear();
   force_.clear();
   old_velocity_.clear();
+  // The wall is added after every other force package, so f holds the
+  // node's other forces of this step: friction stops its trial velocity.
+  const double dt = state.clock.dt_velocity;
   for (std::size_t i = 0; i < n.size(); ++i) {
     if (!n.active[i] || !(n.z[i] < 0.0)) continue;
-    const WallForce f = rigid_wall_force(wall, n.z[i], n.vx[i], n.vy[i], n.mass[i], state.clock.dt);
+    const double trial_vx = n.vx[i] + dt * n.fx[i] / n.mass[i];
+    const double trial_vy = n.vy[i] + dt * n.fy[i] / n.mass[i];
+    const WallForce f = rigid_wall_force(wall, n.z[i], trial_vx, trial_vy, n.mass[i], dt);
     n.fx[i] += f.fx;
     n.fy[i] += f.fy;
     n.fz[i] += f.fz;

@@ -274,6 +274,8 @@ std::unique_ptr<Solver> make_solver(Model& model) {
   auto elements = std::make_unique<ElementForces>(model.materials);
   view.elements = elements.get();
   solver->add(std::move(elements));
+  // The wall after every package that adds forces: its friction acts on the
+  // nodes' trial velocity with the step's other forces in it.
   if (model.wall.enabled) {
     auto wall = std::make_unique<RigidWallContact>(model.domain, model.wall);
     view.wall = wall.get();
