@@ -14,7 +14,12 @@ def cluster(tmp_path):
     reason = cannot_start()
     if reason:
         pytest.skip("no Slurm cluster: " + reason)
-    started = SlurmCluster(tmp_path / "slurm").start()
+    cluster = SlurmCluster(tmp_path / "slurm")
+    try:
+        started = cluster.start()
+    except (OSError, subprocess.CalledProcessError, TimeoutError) as error:
+        cluster.stop()
+        pytest.skip(f"the Slurm daemons did not start here ({error}):\n{cluster.logs()}")
     yield started
     started.stop()
 
