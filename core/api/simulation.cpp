@@ -21,6 +21,21 @@
 namespace crater {
 
 namespace {
+
+// /summary figures of each body's mass, whole model: `<role>_mass` as meshed
+// and run, `<role>_mass_at_material_density` at the density the material was
+// written with (the two differ when Body.mass scaled the density), and
+// `<role>_density` as run. The rigid-wall body is the "projectile".
+void add_body_masses(const Model& model, ResultSummary& s) {
+  const double factor = model.domain.symmetry.factor();
+  for (std::size_t b = 0; b < model.domain.bodies.size() && b < model.density.size(); ++b) {
+    const std::string role = static_cast<int>(b) == model.projectile_body ? "projectile" : "target_body";
+    const double mass = factor * model.domain.bodies[b].initial_mass;
+    s.numbers.emplace_back(role + "_mass", mass);
+    s.numbers.emplace_back(role + "_mass_at_material_density", mass * model.written_density[b] / model.density[b]);
+    s.numbers.emplace_back(role + "_density", model.density[b]);
+  }
+}
 // Stop rules, as fractions of the impact speed: a rigid-wall body whose
 // centre moves slower than this is at rest; a projectile below the larger
 // one has stopped (its nose still rings at a few m/s in the crushed layer).
@@ -155,6 +170,7 @@ ResultSummary Simulation::Impl::summary(double wall_time) const {
                {"elements", static_cast<double>(model->domain.elements.size())},
                {"nodes", static_cast<double>(model->domain.nodes.size())}};
   s.texts = {{"end_reason", result.end_reason}};
+  add_body_masses(*model, s);
   return s;
 }
 

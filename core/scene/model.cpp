@@ -150,6 +150,25 @@ std::vector<Material> assemble_domain(Domain& domain, const std::vector<BodyMesh
 
 namespace {
 
+// The volume of the whole body a mesh stands for (× 4 for a quarter model),
+// as the elements will have it: Σ of the hexahedra's volumes.
+double mesh_volume(const Mesh& mesh, bool quarter) {
+  double volume = 0.0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    HexCoordinates c;
+    for (int k = 0; k < 8; ++k) {
+      const int n = mesh.connectivity[8 * e + k];
+      c.x[k] = mesh.x[n];
+      c.y[k] = mesh.y[n];
+      c.z[k] = mesh.z[n];
+    }
+    HexGradient g;
+    hex_volume_gradient(c, g);
+    volume += hex_volume(c, g);
+  }
+  return quarter ? 4.0 * volume : volume;
+}
+
 BodyMesh mesh_body(const v1::Body& body, double h, bool quarter) {
   BodyMesh out;
   if (body.has_cylinder()) {
@@ -167,7 +186,10 @@ BodyMesh mesh_body(const v1::Body& body, double h, bool quarter) {
     out.mesh = make_box_mesh(axis(b.size_x()), axis(b.size_y()),
                              uniform_axis(0.0, b.size_z(), cells_for(b.size_z(), h)));
   }
-  out.material = to_material(body.material());
+  v1::Material material = body.material();
+  out.written_density = material.density();
+  if (body.has_mass()) material.set_density(body.mass() / mesh_volume(out.mesh, quarter));
+  out.material = to_material(material);
   return out;
 }
 
@@ -188,6 +210,13 @@ void fill_controls(FemControls& controls, const v1::Numerics& n) {
   controls.bulk_q2 = n.bulk_viscosity_q2();
 }
 
+void record_densities(Model& model, const std::vector<BodyMesh>& bodies) {
+  for (const BodyMesh& body : bodies) {
+    model.density.push_back(reference_density(body.material));
+    model.written_density.push_back(body.written_density);
+  }
+}
+
 std::unique_ptr<Model> build_rigid_wall(const v1::JobSpec& spec) {
   auto model = std::make_unique<Model>();
   const auto& w = spec.rigid_wall();
@@ -199,6 +228,7 @@ std::unique_ptr<Model> build_rigid_wall(const v1::JobSpec& spec) {
   body.role = BodyRole::projectile;
   body.velocity_z = -w.impact_velocity();
   model->materials = assemble_domain(model->domain, {body}, quarter);
+  record_densities(*model, {body});
   model->scene = SceneKind::rigid_wall;
   model->wall.enabled = true;
   model->wall.friction = w.friction();
@@ -220,9 +250,13 @@ std::unique_ptr<Model> build_penetration(const v1::JobSpec& spec) {
   BodyMesh target;
   const TargetAxes axes = penetration_target_axes(p, h, quarter);
   target.mesh = make_box_mesh(axes.x, axes.y, axes.z);
-  target.material = to_material(p.target().material());
+  target.written_density = p.target().material().density();
+  v1::Material target_material = p.target().material();
+  if (p.target().has_mass()) target_material.set_density(p.target().mass() / mesh_volume(target.mesh, quarter));
+  target.material = to_material(target_material);
   target.role = BodyRole::target;
   model->materials = assemble_domain(model->domain, {projectile, target}, quarter);
+  record_densities(*model, {projectile, target});
   model->scene = SceneKind::penetration;
   model->erosion = p.erosion();
   model->impact_velocity = p.impact_velocity();

@@ -49,6 +49,9 @@ struct Model {
   int target_body = -1;     // the eroding body of the penetration scene
   double friction = 0.0;
   double target_depth = 0.0;  // m, thickness of the target along z (perforation)
+  // Per body: the density its mesh ran with and the density its material
+  // was written with (they differ when Body.mass scaled it).
+  std::vector<double> density, written_density;
 };
 
 // Throws SpecError for a spec the solver cannot build (e.g. a scene not yet
@@ -70,6 +73,7 @@ struct BodyMesh {
   Material material;
   BodyRole role = BodyRole::target;
   double velocity_z = 0.0;  // m/s
+  double written_density = 0.0;  // kg/m^3, the spec's, before Body.mass scaled it
 };
 
 // Assembles bodies into the domain: arrays, parts, masses, symmetry planes.

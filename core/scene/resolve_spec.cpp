@@ -21,6 +21,9 @@ std::string format_range(double lo, double hi, const char* unit) {
 }
 
 // Written so that NaN fails too.
+// The densities a material may have, kg/m^3 (a written one, or one Body.mass implies).
+constexpr double kMinDensity = 1.0, kMaxDensity = 30000.0;
+
 void require_range(double value, double lo, double hi, const std::string& field, const char* unit) {
   if (!(value >= lo && value <= hi)) {
     std::ostringstream out;
@@ -177,7 +180,7 @@ void require_given(const google::protobuf::Message& message, const std::string& 
 }
 
 void validate_material(const v1::Material& m, const std::string& path) {
-  require_range(m.density(), 1.0, 30000.0, path + ".density", "kg/m^3");
+  require_range(m.density(), kMinDensity, kMaxDensity, path + ".density", "kg/m^3");
   switch (m.model_case()) {
     case v1::Material::kElastic:
       require_given(m.elastic(), path + ".elastic");
@@ -224,6 +227,23 @@ void validate_material(const v1::Material& m, const std::string& path) {
   }
 }
 
+// Body.mass scales the density: the density it implies for the body's
+// geometric volume must lie in the range a written density may take.
+void validate_mass(const v1::Body& body, const std::string& path) {
+  require_positive(body.mass(), 1e6, path + ".mass", "kg");
+  const double volume = body.has_cylinder()
+                            ? M_PI * 0.25 * body.cylinder().diameter() * body.cylinder().diameter() *
+                                  body.cylinder().length()
+                            : body.box().size_x() * body.box().size_y() * body.box().size_z();
+  const double density = body.mass() / volume;
+  if (!(density >= kMinDensity && density <= kMaxDensity)) {
+    std::ostringstream out;
+    out << "value " << body.mass() << " kg gives this body (" << volume << " m^3) a density of " << density
+        << " kg/m^3; allowed range [" << kMinDensity * volume << ", " << kMaxDensity * volume << "] kg";
+    throw SpecError(path + ".mass", out.str());
+  }
+}
+
 void validate_body(const v1::Body& body, const std::string& path, double element_size) {
   if (body.rigid()) throw SpecError(path + ".rigid", "rigid bodies are not supported yet; allowed: false");
   if (body.has_cylinder()) {
@@ -244,6 +264,7 @@ void validate_body(const v1::Body& body, const std::string& path, double element
     throw SpecError("numerics.element_size", out.str());
   }
   validate_material(body.material(), path + ".material");
+  if (body.has_mass()) validate_mass(body, path);
 }
 
 void validate_erosion(v1::ErosionMode mode, const std::string& field) {

@@ -1,0 +1,65 @@
+// Body.mass (DESIGN §4): the density is scaled so that the meshed body has
+// exactly the mass asked for, and the result reports both masses.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "io/result_summary.hpp"
+#include "verification/model_runner.hpp"
+
+namespace crater {
+namespace {
+
+constexpr double kSteel = 7850.0;  // kg/m^3, Table 2
+constexpr double kFspDiameter = 5.385e-3, kFspLength = 6.16e-3;  // m, the default projectile
+
+SummaryFigures run_briefly(const std::string& json) {
+  Simulation simulation(parse_spec_json(json), 1);
+  const auto path = testing::unique_result_path("body-mass");
+  const RunResult result = simulation.run(path);
+  EXPECT_EQ(result.status, RunStatus::completed) << result.message;
+  SummaryFigures figures = read_result_summary(path.string());
+  std::filesystem::remove(path);
+  std::filesystem::remove(std::filesystem::path(path).replace_extension(".xdmf"));
+  return figures;
+}
+
+TEST(BodyMass, DensityIsScaledToTheGivenMassAndBothMassesAreReported) {
+  const double given = 2.0e-3;  // kg: the FSP's shape at 1.8 times its steel mass
+  const SummaryFigures scaled = run_briefly(
+      R"({"penetration": {"projectile": {"mass": 0.002}}, "numerics": {"elementSize": 0.0015, "endTime": 1e-7}, "output": {"historyInterval": 1e-7}})");
+  // Exact by construction up to the round-off of summing element masses.
+  EXPECT_NEAR(scaled.numbers.at("projectile_mass"), given, 1e-12 * given);
+  const double meshed_volume = given / scaled.numbers.at("projectile_density");
+  EXPECT_NEAR(scaled.numbers.at("projectile_mass_at_material_density"), kSteel * meshed_volume, 1e-9 * given);
+
+  const SummaryFigures plain =
+      run_briefly(R"({"penetration": {}, "numerics": {"elementSize": 0.0015, "endTime": 1e-7}, "output": {"historyInterval": 1e-7}})");
+  EXPECT_EQ(plain.numbers.at("projectile_density"), kSteel);
+  EXPECT_NEAR(plain.numbers.at("projectile_mass"), plain.numbers.at("projectile_mass_at_material_density"),
+              1e-15);
+  // The same mesh either way: the meshed volume is the one the plain run has.
+  EXPECT_NEAR(plain.numbers.at("projectile_mass") / kSteel, meshed_volume, 1e-12 * meshed_volume);
+  // The O-grid's section is a polygon inscribed in the circle, so the meshed
+  // FSP is lighter than π r² L ρ: 0.900 at 1.5 mm, 0.9745 at the default
+  // 0.75 mm, 0.9959 at 0.35 mm (README). Body.mass is how a run gets the
+  // nominal mass at any mesh.
+  const double analytic = M_PI * 0.25 * kFspDiameter * kFspDiameter * kFspLength;
+  EXPECT_LT(meshed_volume, analytic);
+}
+
+TEST(BodyMass, AMassOutOfRangeIsRefusedNamingTheField) {
+  for (const char* mass : {"0", "-1", "2000"}) {
+    try {
+      Simulation simulation(parse_spec_json(std::string(R"({"penetration": {"projectile": {"mass": )") + mass + "}}}"));
+      ADD_FAILURE() << "mass " << mass << " was accepted";
+    } catch (const SpecError& error) {
+      EXPECT_EQ(error.field(), "penetration.projectile.mass") << error.what();
+      EXPECT_NE(std::string(error.what()).find("kg"), std::string::npos) << error.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace crater
