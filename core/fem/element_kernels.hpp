@@ -104,12 +104,7 @@ struct ElementScratch {
 namespace element_detail {
 
 inline void gather_coordinates(const NodeArrays& nd, const int* conn, HexCoordinates& now) {
-  for (int i = 0; i < 8; ++i) {
-    const int n = conn[i];
-    now.x[i] = nd.x[n];
-    now.y[i] = nd.y[n];
-    now.z[i] = nd.z[n];
-  }
+  gather_corners(nd, conn, now);
 }
 
 inline void gather_velocities(const NodeArrays& nd, const int* conn, double* vx, double* vy, double* vz) {

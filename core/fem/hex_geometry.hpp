@@ -48,6 +48,18 @@ inline constexpr int kNeighbours[8][6] = {
 
 }  // namespace hex_detail
 
+// The corners of one element from anything with x, y, z arrays (a mesh, the
+// node arrays), conn its eight node numbers.
+template <class Points>
+inline void gather_corners(const Points& points, const int* conn, HexCoordinates& c) {
+  for (int i = 0; i < 8; ++i) {
+    const int n = conn[i];
+    c.x[i] = points.x[n];
+    c.y[i] = points.y[n];
+    c.z[i] = points.z[n];
+  }
+}
+
 inline void hex_volume_gradient(const HexCoordinates& c, HexGradient& g) {
   for (int i = 0; i < 8; ++i) {
     hex_detail::volume_derivative(c.x, c.y, c.z, hex_detail::kNeighbours[i], g.bx[i], g.by[i],

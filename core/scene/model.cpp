@@ -79,12 +79,7 @@ void initialise_elements(Domain& domain, const std::vector<Material>& materials)
     const double c0 = initial_sound_speed(materials[p]);
     for (std::size_t e = part.first_element; e < part.last_element; ++e) {
       HexCoordinates x;
-      for (int i = 0; i < 8; ++i) {
-        const int n = el.connectivity[8 * e + i];
-        x.x[i] = nd.x[n];
-        x.y[i] = nd.y[n];
-        x.z[i] = nd.z[n];
-      }
+      gather_corners(nd, &el.connectivity[8 * e], x);
       HexGradient g;
       hex_volume_gradient(x, g);
       const double v = hex_volume(x, g);
@@ -156,12 +151,7 @@ double mesh_volume(const Mesh& mesh, bool quarter) {
   double volume = 0.0;
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
     HexCoordinates c;
-    for (int k = 0; k < 8; ++k) {
-      const int n = mesh.connectivity[8 * e + k];
-      c.x[k] = mesh.x[n];
-      c.y[k] = mesh.y[n];
-      c.z[k] = mesh.z[n];
-    }
+    gather_corners(mesh, &mesh.connectivity[8 * e], c);
     HexGradient g;
     hex_volume_gradient(c, g);
     volume += hex_volume(c, g);
