@@ -256,7 +256,7 @@ class Client:
 
     def fetch(self, job_id: str, path: str | os.PathLike) -> str | os.PathLike:
         """Downloads the HDF5 result to `path` (atomically; the size and SHA-256
-        are checked before the file appears); returns `path`."""
+        are checked before the file appears), writes the XDMF beside it; returns `path`."""
         target = Path(path)
         partial = target.with_name(target.name + ".part")
         digest = hashlib.sha256()
@@ -283,4 +283,7 @@ class Client:
         finally:
             if partial.exists():
                 partial.unlink()
+        from .xdmf import write_xdmf_beside
+
+        write_xdmf_beside(target)  # DESIGN §5: ParaView opens what a fetch leaves
         return path
