@@ -13,7 +13,7 @@
 
 #include <google/protobuf/struct.pb.h>
 
-#include "api/simulation.hpp"
+#include "scene/spec.hpp"
 
 namespace crater::cli {
 

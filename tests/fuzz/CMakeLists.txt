@@ -28,6 +28,7 @@ endfunction()
 
 crater_fuzz_harness(spec LIBRARIES crater_scene)
 crater_fuzz_harness(result LIBRARIES crater_fuzz_result_reader crater_scene)
+crater_fuzz_harness(study LIBRARIES crater_study)
 
 # The loader reads the seed results completely and refuses what is not one.
 add_executable(crater_fuzz_reader_tests test_result_reader.cpp)

@@ -11,14 +11,14 @@
 # which) is listed and the harness restarted for the time left: crater
 # cannot fix it, and it would otherwise end every run within seconds.
 #
-#   tests/fuzz/run.sh [SECONDS] [HARNESS...]     (harnesses: spec result)
+#   tests/fuzz/run.sh [SECONDS] [HARNESS...]     (harnesses: spec result study)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$(pwd)
 seconds=${1:-60}
 shift || true
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(spec result)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(spec result study)
 jobs=${JOBS:-2}
 build=$root/build-fuzz
 max_library_crashes=50
@@ -34,7 +34,7 @@ fuzz_one() {
   mkdir -p "$corpus" "$artifacts"
   local options=(-print_final_stats=1 -artifact_prefix="$artifacts/" -timeout=30)
   case $name in
-    spec) options+=(-dict="$build/spec.dict" -max_len=4096) ;;
+    spec | study) options+=(-dict="$build/spec.dict" -max_len=4096) ;;
     result) options+=(-max_len=131072) ;;
   esac
   local deadline=$((SECONDS + seconds)) executions=0 library_crashes=0 attempt=0 status left log
