@@ -17,12 +17,16 @@ def _free_port():
         return probe.getsockname()[1]
 
 
+def _binary(name):
+    """The daemons live in /usr/sbin, which a non-login PATH may lack."""
+    return shutil.which(name, path=os.environ.get("PATH", "") + ":/usr/sbin:/sbin")
+
+
 def cannot_start():
     """Why the cluster cannot start here, or None."""
     if os.geteuid() != 0:
         return "the Slurm test cluster runs its daemons as root (SlurmUser=root); this is not root"
-    missing = [name for name in (*DAEMONS, "sbatch", "squeue", "scontrol", "sinfo")
-               if not shutil.which(name, path=os.environ.get("PATH", "") + ":/usr/sbin")]
+    missing = [name for name in (*DAEMONS, "sbatch", "squeue", "scontrol", "sinfo") if not _binary(name)]
     if missing:
         return "missing " + ", ".join(missing) + " (deploy/install-deps.sh installs slurm-wlm and munge)"
     return None
@@ -58,12 +62,12 @@ class SlurmCluster:
         key.write_bytes(os.urandom(1024))
         key.chmod(0o400)
         m = self.base / "munge"
-        subprocess.run(["munged", "--force", f"--key-file={key}", f"--socket={m}/munge.socket",
+        subprocess.run([_binary("munged"), "--force", f"--key-file={key}", f"--socket={m}/munge.socket",
                         f"--pid-file={m}/munged.pid", f"--log-file={m}/munged.log", f"--seed-file={m}/munged.seed"],
                        check=True, env=self.env)
         self._write_config()
-        subprocess.run(["slurmctld", "-f", str(self.conf)], check=True, env=self.env)
-        subprocess.run(["slurmd", "-f", str(self.conf)], check=True, env=self.env)
+        subprocess.run([_binary("slurmctld"), "-f", str(self.conf)], check=True, env=self.env)
+        subprocess.run([_binary("slurmd"), "-f", str(self.conf)], check=True, env=self.env)
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             state = subprocess.run(["sinfo", "-h", "-o", "%T"], capture_output=True, text=True, env=self.env)
