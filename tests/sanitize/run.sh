@@ -17,9 +17,10 @@ jobs=${JOBS:-2}
 subset=${SANITIZE_SUBSET:-fast}
 here=$root/tests/sanitize
 
-# The core tests: everything but the integration tests, Python-only checks
-# and the stress sweep (its wall limit per scene is set for the Release build).
-not_core='^integration\.|^layering\.|^stress\.|^verification\.(cavity_expansion_reference|forrestal_band)$'
+# The core tests: everything but the integration tests, Python-only checks,
+# the stress sweep (its wall limit per scene is set for the Release build) and
+# paper.quick (campaigns through a daemon: the server tests below cover that path).
+not_core='^integration\.|^layering\.|^stress\.|^paper\.|^verification\.(cavity_expansion_reference|forrestal_band)$'
 # Left out of the fast subset: the long runs of a real mesh (20-180 s each
 # under ASan on 2 cores; 7.5 min for the whole core suite at -j2).
 slow='^(Velocities/PenetrationRange|PenetrationCrushedLayer|PenetrationSymmetry|TaylorBar)\.'
@@ -74,7 +75,7 @@ start=$SECONDS
 echo "== sanitize: ASan+UBSan build (build-asan)"
 configure build-asan address,undefined
 cmake --build build-asan -j "$jobs" --target crater_core_tests craterd crater crater_python_stubs \
-  fuzz_spec_replay fuzz_result_replay crater_fuzz_reader_tests
+  fuzz_spec_replay fuzz_result_replay fuzz_study_replay crater_fuzz_reader_tests
 fresh_dirs "$root/build-asan"
 echo "== sanitize: ASan+UBSan tests ($subset subset) from $((SECONDS - start)) s"
 (
