@@ -141,6 +141,15 @@ void add_quad_block(QuadMesh& mesh, int ns, int nt, Map map, bool mirror_x, bool
 
 }  // namespace
 
+double area_preserving_rim_radius(double radius, int segments) {
+  // A regular N-gon of circumradius ρ has area (N/2) ρ² sin(2π/N); equal to
+  // π r² when ρ = r √(2π / (N sin(2π/N))). Nodes on the circle itself would
+  // make the section, hence the mass and the frontal area, (2π/N)²/6 too small
+  // (2.6% for the default FSP's 16 rim segments).
+  const double n = static_cast<double>(segments);
+  return radius * std::sqrt(2.0 * std::numbers::pi / (n * std::sin(2.0 * std::numbers::pi / n)));
+}
+
 Mesh make_cylinder_mesh(double radius, const std::vector<double>& zs, int cells_across,
                         int radial_cells, bool quarter) {
   if (cells_across < 1 || radial_cells < 1 || zs.size() < 2) {
@@ -151,19 +160,20 @@ Mesh make_cylinder_mesh(double radius, const std::vector<double>& zs, int cells_
   // Core square of half-width a; its corner sits at 0.6 R on the diagonal,
   // which keeps the outer cells close to square.
   const double a = 0.6 * radius / std::numbers::sqrt2;
+  const double rim = area_preserving_rim_radius(radius, 8 * cells_across);
   auto core = [a](double s, double t) { return std::pair{a * s, a * t}; };
   // Outer block from the core edge x = a (t along y) to the arc 0..45°.
-  auto outer_right = [a, radius](double s, double t) {
+  auto outer_right = [a, rim](double s, double t) {
     const double theta = t * std::numbers::pi / 4.0;
     const double inner_x = a, inner_y = a * t;
-    return std::pair{inner_x + s * (radius * std::cos(theta) - inner_x),
-                     inner_y + s * (radius * std::sin(theta) - inner_y)};
+    return std::pair{inner_x + s * (rim * std::cos(theta) - inner_x),
+                     inner_y + s * (rim * std::sin(theta) - inner_y)};
   };
-  auto outer_top = [a, radius](double s, double t) {
+  auto outer_top = [a, rim](double s, double t) {
     const double theta = std::numbers::pi / 2.0 - t * std::numbers::pi / 4.0;
     const double inner_x = a * t, inner_y = a;
-    return std::pair{inner_x + s * (radius * std::cos(theta) - inner_x),
-                     inner_y + s * (radius * std::sin(theta) - inner_y)};
+    return std::pair{inner_x + s * (rim * std::cos(theta) - inner_x),
+                     inner_y + s * (rim * std::sin(theta) - inner_y)};
   };
   const int quadrants = quarter ? 1 : 4;
   for (int q = 0; q < quadrants; ++q) {

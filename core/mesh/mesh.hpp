@@ -34,9 +34,16 @@ std::vector<double> graded_axis(double length, double uniform_extent, double siz
 Mesh make_box_mesh(const std::vector<double>& xs, const std::vector<double>& ys,
                    const std::vector<double>& zs);
 
+// Circumradius of the regular polygon of `segments` sides whose area is that
+// of the circle of `radius`: where a faceted surface puts its nodes so that
+// the meshed section keeps the circle's area.
+double area_preserving_rim_radius(double radius, int segments);
+
 // Cylinder with its axis along z from zs.front() to zs.back(), meshed as an
 // O-grid (butterfly): a square core and curved outer blocks, so that the
-// surface is round. `cells_across` cells across the core edge (each quarter)
+// surface is round. The rim nodes lie on the area-preserving radius, so the
+// section has the circle's area exactly (the mass and frontal area of the
+// body are those of the cylinder at any mesh). `cells_across` cells across the core edge (each quarter)
 // and `radial_cells` cells from the core to the surface. `quarter` keeps only
 // x >= 0, y >= 0 (symmetry planes x = 0 and y = 0).
 Mesh make_cylinder_mesh(double radius, const std::vector<double>& zs, int cells_across,

@@ -41,12 +41,12 @@ TEST(BodyMass, DensityIsScaledToTheGivenMassAndBothMassesAreReported) {
               1e-15);
   // The same mesh either way: the meshed volume is the one the plain run has.
   EXPECT_NEAR(plain.numbers.at("projectile_mass") / kSteel, meshed_volume, 1e-12 * meshed_volume);
-  // The O-grid's section is a polygon inscribed in the circle, so the meshed
-  // FSP is lighter than π r² L ρ: 0.900 at 1.5 mm, 0.9745 at the default
-  // 0.75 mm, 0.9959 at 0.35 mm (README). Body.mass is how a run gets the
-  // nominal mass at any mesh.
+  // The O-grid's rim nodes sit on the area-preserving radius, so the meshed
+  // section is the circle's area and the FSP has π r² L ρ (1.102 g) at any
+  // mesh. Only round-off separates them (with the nodes on the circle it was
+  // 0.900 of it at this 1.5 mm mesh).
   const double analytic = M_PI * 0.25 * kFspDiameter * kFspDiameter * kFspLength;
-  EXPECT_LT(meshed_volume, analytic);
+  EXPECT_NEAR(meshed_volume, analytic, 1e-9 * analytic);
 }
 
 TEST(BodyMass, AMassOutOfRangeIsRefusedNamingTheField) {
