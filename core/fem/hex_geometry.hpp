@@ -73,6 +73,21 @@ inline double hex_volume(const HexCoordinates& c, const HexGradient& g) {
   return v / 3.0;
 }
 
+// Σ of the elements' volumes of anything with x, y, z arrays and an 8-node
+// connectivity (a mesh): the volume the elements will have.
+template <class Mesh>
+inline double mesh_volume(const Mesh& mesh) {
+  double volume = 0.0;
+  for (std::size_t e = 0; e < mesh.connectivity.size() / 8; ++e) {
+    HexCoordinates c;
+    gather_corners(mesh, &mesh.connectivity[8 * e], c);
+    HexGradient g;
+    hex_volume_gradient(c, g);
+    volume += hex_volume(c, g);
+  }
+  return volume;
+}
+
 // Largest face area, from the diagonals' cross product (exact for planar faces).
 inline double hex_largest_face_area(const HexCoordinates& c) {
   double largest = 0.0;

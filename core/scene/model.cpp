@@ -14,6 +14,7 @@
 #include "fem/work_budget.hpp"
 #include "solver/solver.hpp"
 #include "fem/hex_geometry.hpp"
+#include "scene/body_shape.hpp"
 #include "scene/penetration_mesh.hpp"
 #include "scene/spec_estimates.hpp"
 
@@ -121,6 +122,7 @@ std::vector<Material> assemble_domain(Domain& domain, const std::vector<BodyMesh
     body.last_element = element_start[i] + bodies[i].mesh.element_count();
     const auto [lo, hi] = std::minmax_element(bodies[i].mesh.z.begin(), bodies[i].mesh.z.end());
     body.initial_length = *hi - *lo;
+    body.nose_length = bodies[i].nose_length;
     domain.bodies.push_back(body);
     domain.parts.push_back(Part{body.first_element, body.last_element, static_cast<int>(i)});
     materials.push_back(bodies[i].material);
@@ -146,39 +148,16 @@ std::vector<Material> assemble_domain(Domain& domain, const std::vector<BodyMesh
 namespace {
 
 // The volume of the whole body a mesh stands for (× 4 for a quarter model),
-// as the elements will have it: Σ of the hexahedra's volumes.
-double mesh_volume(const Mesh& mesh, bool quarter) {
-  double volume = 0.0;
-  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
-    HexCoordinates c;
-    gather_corners(mesh, &mesh.connectivity[8 * e], c);
-    HexGradient g;
-    hex_volume_gradient(c, g);
-    volume += hex_volume(c, g);
-  }
-  return quarter ? 4.0 * volume : volume;
-}
+// as the elements will have it.
+double body_mesh_volume(const Mesh& mesh, bool quarter) { return (quarter ? 4.0 : 1.0) * mesh_volume(mesh); }
 
 BodyMesh mesh_body(const v1::Body& body, double h, bool quarter) {
   BodyMesh out;
-  if (body.has_cylinder()) {
-    const auto& c = body.cylinder();
-    const CylinderCells cells = cylinder_cells(c.diameter(), c.length(), h);
-    out.mesh = make_cylinder_mesh(0.5 * c.diameter(), uniform_axis(0.0, c.length(), cells.axial),
-                                  cells.across, cells.radial, quarter);
-  } else {
-    const auto& b = body.box();
-    // A quarter model keeps x >= 0, y >= 0 of a box centred on the z axis.
-    auto axis = [&](double size) {
-      return quarter ? uniform_axis(0.0, 0.5 * size, cells_for(0.5 * size, h))
-                     : uniform_axis(-0.5 * size, 0.5 * size, cells_for(size, h));
-    };
-    out.mesh = make_box_mesh(axis(b.size_x()), axis(b.size_y()),
-                             uniform_axis(0.0, b.size_z(), cells_for(b.size_z(), h)));
-  }
+  out.mesh = mesh_body_shape(body, h, quarter);
+  if (body.has_cylinder()) out.nose_length = nose_profile(body.cylinder()).length();
   v1::Material material = body.material();
   out.written_density = material.density();
-  if (body.has_mass()) material.set_density(body.mass() / mesh_volume(out.mesh, quarter));
+  if (body.has_mass()) material.set_density(body.mass() / body_mesh_volume(out.mesh, quarter));
   out.material = to_material(material);
   return out;
 }
@@ -242,7 +221,7 @@ std::unique_ptr<Model> build_penetration(const v1::JobSpec& spec) {
   target.mesh = make_box_mesh(axes.x, axes.y, axes.z);
   target.written_density = p.target().material().density();
   v1::Material target_material = p.target().material();
-  if (p.target().has_mass()) target_material.set_density(p.target().mass() / mesh_volume(target.mesh, quarter));
+  if (p.target().has_mass()) target_material.set_density(p.target().mass() / body_mesh_volume(target.mesh, quarter));
   target.material = to_material(target_material);
   target.role = BodyRole::target;
   model->materials = assemble_domain(model->domain, {projectile, target}, quarter);

@@ -8,6 +8,8 @@
 
 #include "scene/spec.hpp"
 #include "scene/defaults.hpp"
+#include "mesh/nosed_cylinder.hpp"
+#include "scene/body_shape.hpp"
 #include "scene/spec_estimates.hpp"
 
 namespace crater {
@@ -227,14 +229,34 @@ void validate_material(const v1::Material& m, const std::string& path) {
   }
 }
 
+// A curved nose: its one parameter in range, and shorter than the body,
+// whose `length` includes it.
+void validate_nose(const v1::Cylinder& cylinder, const std::string& path) {
+  const auto& nose = cylinder.nose();
+  if (nose.has_ogive()) {
+    require_given(nose.ogive(), path + ".nose.ogive");
+    require_range(nose.ogive().caliber_radius_head(), 0.5, 10.0, path + ".nose.ogive.caliber_radius_head", "");
+  } else if (nose.has_cone()) {
+    require_given(nose.cone(), path + ".nose.cone");
+    require_range(nose.cone().half_angle(), 10.0, 80.0, path + ".nose.cone.half_angle", "degrees");
+  }
+  const NoseProfile profile = nose_profile(cylinder);
+  if (profile.is_flat()) return;
+  const double shortest = shortest_nosed_length(profile);
+  if (!(cylinder.length() >= shortest)) {
+    std::ostringstream out;
+    out << "value " << cylinder.length() << " m leaves no shank behind the " << profile.length()
+        << " m nose (length includes the nose; half a radius of shank at least); allowed range [" << shortest
+        << ", 10] m";
+    throw SpecError(path + ".length", out.str());
+  }
+}
+
 // Body.mass scales the density: the density it implies for the body's
 // geometric volume must lie in the range a written density may take.
 void validate_mass(const v1::Body& body, const std::string& path) {
   require_positive(body.mass(), 1e6, path + ".mass", "kg");
-  const double volume = body.has_cylinder()
-                            ? M_PI * 0.25 * body.cylinder().diameter() * body.cylinder().diameter() *
-                                  body.cylinder().length()
-                            : body.box().size_x() * body.box().size_y() * body.box().size_z();
+  const double volume = body_volume(body);
   const double density = body.mass() / volume;
   if (!(density >= kMinDensity && density <= kMaxDensity)) {
     std::ostringstream out;
@@ -250,6 +272,7 @@ void validate_body(const v1::Body& body, const std::string& path, double element
     require_given(body.cylinder(), path + ".cylinder");
     require_range(body.cylinder().diameter(), 1e-4, 2.0, path + ".cylinder.diameter", "m");
     require_range(body.cylinder().length(), 1e-4, 10.0, path + ".cylinder.length", "m");
+    validate_nose(body.cylinder(), path + ".cylinder");
   } else {
     require_given(body.box(), path + ".box");
     require_range(body.box().size_x(), 1e-4, 10.0, path + ".box.size_x", "m");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "scene/body_shape.hpp"
 #include "scene/penetration_mesh.hpp"
 
 namespace crater {
@@ -14,15 +15,6 @@ namespace {
 constexpr double kBytesPerElement = 960.0;
 constexpr double kBytesPerNode = 240.0;
 
-double body_elements(const v1::Body& body, double h, bool quarter) {
-  if (body.has_cylinder()) {
-    const CylinderCells c = cylinder_cells(body.cylinder().diameter(), body.cylinder().length(), h);
-    return (quarter ? 1.0 : 4.0) * (c.across * c.across + 2.0 * c.across * c.radial) * c.axial;
-  }
-  const double f = quarter ? 0.5 : 1.0;
-  return static_cast<double>(cells_for(f * body.box().size_x(), h)) *
-         cells_for(f * body.box().size_y(), h) * cells_for(body.box().size_z(), h);
-}
 }  // namespace
 
 int cells_for(double length, double element_size) {
@@ -44,13 +36,13 @@ ModelEstimate estimate_model(const v1::JobSpec& spec) {
   const double h = spec.numerics().element_size();
   const bool quarter = !spec.numerics().full_model();
   if (spec.has_rigid_wall()) {
-    e.elements = body_elements(spec.rigid_wall().body(), h, quarter);
+    e.elements = body_element_count(spec.rigid_wall().body(), h, quarter);
   } else {
     const auto& p = spec.penetration();
     // The axes are cheap to build even for absurd sizes (a few thousand
     // coordinates); the elements they imply are what gets refused.
     const TargetAxes axes = penetration_target_axes(p, h, quarter);
-    e.elements = body_elements(p.projectile(), h, quarter) +
+    e.elements = body_element_count(p.projectile(), h, quarter) +
                  static_cast<double>(axes.x.size() - 1) * static_cast<double>(axes.y.size() - 1) *
                      static_cast<double>(axes.z.size() - 1);
   }

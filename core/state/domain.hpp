@@ -61,6 +61,7 @@ struct Body {
   std::size_t first_element = 0, last_element = 0;
   double initial_mass = 0.0;          // kg, of this model (not × symmetry)
   double initial_length = 0.0;        // m, extent along z
+  double nose_length = 0.0;           // m, of a curved nose from its tip (0: flat)
 };
 
 enum class HourglassKind { viscous, stiffness, physical };

@@ -62,7 +62,29 @@ def numerics(rng: random.Random, element_size: float, end_time: float) -> dict:
             "hourglassCoefficient": round(coefficient, 4), "timeStepScale": round(rng.uniform(0.2, 1.0), 3)}
 
 
-def penetration_scene(rng: random.Random) -> dict:
+FSP_DIAMETER = 5.385e-3  # m, the default projectile's
+
+
+def projectile(rng: random.Random) -> dict:
+    """Half the shots keep the flat FSP; the rest get a hemisphere, an ogive of CRH 0.5-6 or a cone of
+    20-70 degrees on the FSP's diameter, with a shank of 0.5-2 radii behind the nose."""
+    radius = 0.5 * FSP_DIAMETER
+    shape = rng.choice(("flat", "flat", "flat", "hemisphere", "ogive", "cone"))
+    if shape == "flat":
+        return {}
+    if shape == "hemisphere":
+        nose, nose_length = {"hemisphere": {}}, radius
+    elif shape == "ogive":
+        psi = round(rng.uniform(0.5, 6.0), 2)
+        nose, nose_length = {"ogive": {"caliberRadiusHead": psi}}, radius * math.sqrt(4 * psi - 1)
+    else:
+        angle = round(rng.uniform(20, 70), 1)
+        nose, nose_length = {"cone": {"halfAngle": angle}}, radius / math.tan(math.radians(angle))
+    length = nose_length + rng.uniform(0.5, 2.0) * radius
+    return {"projectile": {"cylinder": {"length": math.ceil(length * 1e6) / 1e6, "nose": nose}}}
+
+
+def penetration_scene(rng: random.Random, nose_rng: random.Random) -> dict:
     element_size = rng.choice((0.0015, 0.002, 0.0025))  # at most half the projectile radius
     side = rng.uniform(0.03, 0.05)
     thin = rng.random() < 0.25
@@ -72,7 +94,8 @@ def penetration_scene(rng: random.Random) -> dict:
         "penetration": {"impactVelocity": round(velocity, 1), "friction": round(rng.uniform(0, 1), 3),
                         "erosion": rng.choice(EROSION_MODES),
                         "target": {"box": {"sizeX": round(side, 4), "sizeY": round(side, 4),
-                                           "sizeZ": round(thickness, 5)}}},
+                                           "sizeZ": round(thickness, 5)}},
+                        **projectile(nose_rng)},
         "numerics": numerics(rng, element_size, rng.choice((2e-5, 3e-5))),
     }
 
@@ -104,7 +127,10 @@ def generate(seed: int, count: int) -> list[tuple[str, dict, int]]:
     rng = random.Random(seed)
     scenes = []
     for index in range(count):
-        spec = penetration_scene(rng) if rng.random() < 0.7 else rigid_wall_scene(rng)
+        # The nose comes from a stream of its own, so the other draws of every
+        # scene are those they were before noses existed.
+        nose_rng = random.Random(f"{seed}-{index}-nose")
+        spec = penetration_scene(rng, nose_rng) if rng.random() < 0.7 else rigid_wall_scene(rng)
         name = f"s{seed}-{index:03d}"
         spec["name"] = name
         scenes.append((name, spec, rng.choice((1, 2))))
@@ -195,6 +221,9 @@ def describe(spec: dict) -> str:
              f"h {1e3 * n['elementSize']:.2g} mm"]
     if kind == "pen":
         parts.append(f"target z {1e3 * scene['target']['box']['sizeZ']:.1f} mm")
+        nose = scene.get("projectile", {}).get("cylinder", {}).get("nose", {})
+        for shape, value in nose.items():
+            parts.append(shape + "".join(f" {v}" for v in value.values()))
     else:
         body = scene["body"]
         parts.append(("cylinder" if "cylinder" in body else "box") + " " +

@@ -49,6 +49,25 @@ TEST(BodyMass, DensityIsScaledToTheGivenMassAndBothMassesAreReported) {
   EXPECT_NEAR(meshed_volume, analytic, 1e-9 * analytic);
 }
 
+TEST(BodyMass, ANosedProjectileHasTheMassOfItsSolidOfRevolution) {
+  // Tangent ogive of CRH 3 on the FSP's diameter, 15 mm long: a shank of
+  // 15 − 8.930 mm and the ogive's solid, by Simpson's rule on π r(z)² here.
+  const double R = 0.5 * kFspDiameter, rho = 3.0 * kFspDiameter, L = std::sqrt(2.0 * rho * R - R * R);
+  double nose = 0.0;
+  const int n = 20000;
+  for (int i = 0; i <= n; ++i) {
+    const double z = L * i / n, r = std::sqrt(rho * rho - (L - z) * (L - z)) - (rho - R);
+    nose += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * M_PI * r * r * L / (3.0 * n);
+  }
+  const double solid = kSteel * (M_PI * R * R * (0.015 - L) + nose);
+  const SummaryFigures figures = run_briefly(
+      R"({"penetration": {"projectile": {"cylinder": {"length": 0.015, "nose": {"ogive": {"caliberRadiusHead": 3}}}}},
+          "numerics": {"endTime": 1e-7}, "output": {"historyInterval": 1e-7}})");
+  // 0.5% at the default 0.75 mm mesh (issue 10's bound; the faceted nose
+  // comes out 0.34% light, tests/unit/test_nose_mesh.cpp).
+  EXPECT_NEAR(figures.numbers.at("projectile_mass") / solid, 1.0, 5e-3);
+}
+
 TEST(BodyMass, AMassOutOfRangeIsRefusedNamingTheField) {
   for (const char* mass : {"0", "-1", "2000"}) {
     try {

@@ -132,10 +132,10 @@ def parameters_of_spec(spec):
     projectile, target = scene.get("projectile", {}), scene.get("target", {})
     cylinder = projectile.get("cylinder")
     hjc = target.get("material", {}).get("hjc")
-    if not cylinder or not hjc:
+    if not cylinder or not hjc or set(cylinder.get("nose", {})) - {"flat"}:
         return None
     radius = 0.5 * cylinder["diameter"]
-    mass = projectile["material"]["density"] * math.pi * radius ** 2 * cylinder["length"]
+    mass = projectile.get("mass") or projectile["material"]["density"] * math.pi * radius ** 2 * cylinder["length"]
     return dict(mass=mass, radius=radius, fc=hjc["fc"], density=target["material"]["density"],
                 nose_factor=DEFAULT_NOSE_FACTOR)
 

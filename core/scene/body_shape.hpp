@@ -1,0 +1,23 @@
+#pragma once
+// A body's shape as the spec gives it (cylinder with its nose, or box), and
+// the one mesh of it: what the model meshes, what the memory estimate counts
+// and what Body.mass divides by.
+#include "crater/v1/job.pb.h"
+#include "mesh/mesh.hpp"
+#include "mesh/nose_profile.hpp"
+
+namespace crater {
+
+// The nose of a cylinder (flat when the spec leaves it out).
+NoseProfile nose_profile(const v1::Cylinder& cylinder);
+
+// Geometric volume of the whole body: the shank, the nose, or the box.
+double body_volume(const v1::Body& body);
+
+// The body's mesh at element size h; `quarter` keeps x >= 0, y >= 0.
+Mesh mesh_body_shape(const v1::Body& body, double h, bool quarter);
+
+// Elements of that mesh, without building it.
+double body_element_count(const v1::Body& body, double h, bool quarter);
+
+}  // namespace crater
