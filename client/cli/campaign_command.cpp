@@ -546,6 +546,18 @@ void run_local_point(const CampaignOptions& options, const std::filesystem::path
   }
 }
 
+// A job given up on while its daemon was away is cancelled when the daemon
+// is seen again; one whose daemon has not come back by the end could still
+// finish there a second time, so the user is told where it is.
+void warn_of_abandoned_jobs(const v1::CampaignRecord& record) {
+  for (const auto& point : record.points())
+    for (const auto& job : point.abandoned())
+      std::fprintf(stderr,
+                   "crater: %s: job %s on %s was given up on while that daemon was away and is not cancelled yet; "
+                   "run this command again once it is back (or cancel the job there)\n",
+                   point.name().c_str(), job.job_id().c_str(), job.server().c_str());
+}
+
 bool all_done(const v1::CampaignRecord& record) {
   for (const auto& point : record.points())
     if (!point_done(point)) return false;
@@ -634,6 +646,7 @@ int campaign_run(const RemoteOptions& remote, const CampaignOptions& options) {
   save_record(dir, record);
   write_results_csv(dir, record);
   table.draw(record);
+  warn_of_abandoned_jobs(record);
   return summary_exit(record, remote.json);
 }
 

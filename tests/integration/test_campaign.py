@@ -133,6 +133,51 @@ def test_six_points_over_two_daemons_end_exactly_once_through_sigint_and_a_kille
     assert "6 succeeded, 0 failed, 0 unfinished" in status.stdout
 
 
+def test_a_daemon_away_past_the_reattach_timeout_has_its_point_run_elsewhere_once(daemons, tmp_path):
+    first, second = daemons(workers=1), daemons(workers=1)
+    study = write_study(tmp_path / "s.json", "moved", long(), sweep={"rigidWall.impactVelocity": [60, 70]})
+    out = tmp_path / "out"
+    command = [bin_path("crater"), "campaign", "run", str(study), "--out", str(out), "--server", first.address,
+               "--server", second.address, "--reattach-timeout", "2"]
+    running = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    wait_until(lambda: any(state == "RUNNING" for _, state in campaign_jobs(first)), what="a point running")
+    moved = next(point for point, state in campaign_jobs(first) if state == "RUNNING")
+    data_dir, address = first.data_dir, first.address
+    first.kill()
+    # Past the timeout the point is submitted to the daemon that is still there.
+    wait_until(lambda: moved in [point for point, _ in campaign_jobs(second)], what="the point moved")
+    # The first daemon returns and would run its copy again: the campaign cancels it.
+    returned = daemons(data_dir, workers=1, listen=address)
+    out_text, err = running.communicate(timeout=HANG_TIMEOUT)
+    assert running.returncode == 0, err + out_text
+    assert sorted(succeeded_points([returned, second])) == ["p000", "p001"]
+    assert [state for point, state in campaign_jobs(returned) if point == moved] == ["CANCELLED"]
+    final = record(out)
+    assert all(not p.get("abandoned") for p in final["points"])
+    assert [p["server"] for p in final["points"] if p["name"] == moved] == [second.address]
+
+
+def test_a_job_the_record_missed_is_adopted_not_submitted_again(daemon, tmp_path):
+    # A campaign killed between SubmitJob and saving its record leaves a job
+    # the record does not know; the rerun finds it by its labels.
+    study = write_study(tmp_path / "s.json", "adopt", long(), sweep={"rigidWall.impactVelocity": [60, 70]})
+    out = tmp_path / "out"
+    command = [bin_path("crater"), "campaign", "run", str(study), "--out", str(out), "--server", daemon.address]
+    running = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    wait_until(lambda: len(campaign_jobs(daemon)) == 2, what="both points submitted")
+    running.kill()
+    running.communicate(timeout=HANG_TIMEOUT)
+    lost = record(out)
+    for point in lost["points"]:
+        if point["name"] == "p001":
+            point.update(state="POINT_PENDING", jobId="", server="")
+    (out / "campaign.json").write_text(json.dumps(lost))
+    result = campaign("run", study, "--out", out, "--server", daemon.address)
+    assert result.returncode == 0, result.stderr
+    jobs = campaign_jobs(daemon)
+    assert sorted(jobs) == [("p000", "SUCCEEDED"), ("p001", "SUCCEEDED")], jobs
+
+
 def test_a_failed_point_is_retried_and_then_reported(daemon, tmp_path):
     # An energy-balance limit no run can meet passes validation and fails
     # every attempt at its first check.
