@@ -158,9 +158,11 @@ NoseLayout nose_layout(const NoseProfile& nose, double length, double element_si
 }
 
 double shortest_nosed_length(const NoseProfile& nose) {
-  // The core's bottom lies at most 0.24 R above the shoulder (blunt noses);
-  // half a radius of shank leaves it a quarter radius below the tail.
-  return nose.length() + 0.5 * nose.radius();
+  // A tenth of a radius of shank, and a quarter radius of core above the
+  // core's bottom (which lies up to 0.24 R above a blunt nose's shoulder).
+  // The layout's core bottom does not depend on the element size.
+  const double core_bottom = nose_layout(nose, nose.length() + nose.radius(), nose.radius(), 1).core_bottom;
+  return std::max(nose.length() + 0.1 * nose.radius(), core_bottom + 0.25 * nose.radius());
 }
 
 long long nosed_cylinder_element_count(const NoseLayout& layout, int cells_across, int radial_cells, bool quarter) {

@@ -30,8 +30,8 @@ struct NoseLayout {
 // `radial_cells` (the cap has as many layers as the ring has cells across it).
 NoseLayout nose_layout(const NoseProfile& nose, double length, double element_size, int radial_cells);
 
-// The shortest body (tip to tail) the mesh can be made for: the nose and
-// half a radius of shank.
+// The shortest body (tip to tail) the mesh can be made for: the nose, a
+// tenth of a radius of shank, and room for the core behind a blunt nose.
 double shortest_nosed_length(const NoseProfile& nose);
 
 // Elements the mesh will have (whole body, or the quarter).

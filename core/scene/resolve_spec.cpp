@@ -246,7 +246,7 @@ void validate_nose(const v1::Cylinder& cylinder, const std::string& path) {
   if (!(cylinder.length() >= shortest)) {
     std::ostringstream out;
     out << "value " << cylinder.length() << " m leaves no shank behind the " << profile.length()
-        << " m nose (length includes the nose; half a radius of shank at least); allowed range [" << shortest
+        << " m nose (length includes the nose, and the mesh needs a short shank behind it); allowed range [" << shortest
         << ", 10] m";
     throw SpecError(path + ".length", out.str());
   }
