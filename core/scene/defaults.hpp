@@ -1,5 +1,9 @@
 #pragma once
 // Every default of DESIGN §4 lives here, and nowhere else.
+#include <optional>
+#include <string>
+#include <string_view>
+
 #include "crater/v1/job.pb.h"
 #include "state/domain.hpp"
 
@@ -36,5 +40,11 @@ FemControls fem_controls();
 
 v1::Material table2_steel();
 v1::Material table1_concrete();
+
+// Named materials a spec may select with Material.preset (their sources are
+// in defaults.cpp); nullopt for a name that is not one of them.
+std::optional<v1::Material> named_material(std::string_view name);
+// The names, comma-separated, for an error message.
+std::string material_names();
 
 }  // namespace crater::defaults

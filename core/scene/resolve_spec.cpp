@@ -58,17 +58,45 @@ void fill_unset_fields(google::protobuf::Message& to, const google::protobuf::Me
   }
 }
 
-void fill_material_defaults(v1::Material& m, const v1::Material& fallback) {
+const char* model_name(v1::Material::ModelCase model) {
+  switch (model) {
+    case v1::Material::kElastic: return "elastic";
+    case v1::Material::kBilinear: return "bilinear";
+    case v1::Material::kHjc: return "hjc";
+    case v1::Material::MODEL_NOT_SET: break;
+  }
+  return "no";
+}
+
+// The named material a spec selects (Material.preset), checked against the
+// model the spec writes constants for.
+std::optional<v1::Material> preset_material(const v1::Material& m, const std::string& path) {
+  if (m.preset().empty()) return std::nullopt;
+  std::optional<v1::Material> named = defaults::named_material(m.preset());
+  if (!named)
+    throw SpecError(path + ".preset", "unknown material \"" + m.preset() + "\"; allowed: " + defaults::material_names());
+  if (m.model_case() != v1::Material::MODEL_NOT_SET && m.model_case() != named->model_case())
+    throw SpecError(path + ".preset", "\"" + m.preset() + "\" is a " + model_name(named->model_case()) +
+                                          " material but the spec writes " + model_name(m.model_case()) +
+                                          " constants; allowed: constants of its own model, or none");
+  return named;
+}
+
+void fill_material_defaults(v1::Material& m, const v1::Material& fallback, const std::string& path) {
+  const std::optional<v1::Material> named = preset_material(m, path);
   if (m.model_case() == v1::Material::MODEL_NOT_SET) {
     const std::optional<double> density = m.has_density() ? std::optional(m.density()) : std::nullopt;
-    m = fallback;
+    const std::string preset = m.preset();
+    m = named ? *named : fallback;
     if (density) m.set_density(*density);
+    m.set_preset(preset);
     return;
   }
-  // A model given by name takes its defaults field by field: HJC from Table 1
-  // whatever the body, the others from the body's default if it is that model.
+  // A model given by name takes its defaults field by field: from the named
+  // material if there is one, else HJC from Table 1 whatever the body, and the
+  // others from the body's default if it is that model.
   const v1::Material hjc_table = defaults::table1_concrete();
-  const v1::Material& source = m.model_case() == v1::Material::kHjc ? hjc_table : fallback;
+  const v1::Material& source = named ? *named : m.model_case() == v1::Material::kHjc ? hjc_table : fallback;
   if (source.model_case() == m.model_case()) {
     switch (m.model_case()) {
       case v1::Material::kHjc: fill_unset_fields(*m.mutable_hjc(), source.hjc()); break;
@@ -83,13 +111,14 @@ void fill_material_defaults(v1::Material& m, const v1::Material& fallback) {
 
 // A body's shape left out is the scene's default shape; a cylinder given in
 // part takes the default cylinder's other dimension.
-void fill_body_defaults(v1::Body& body, double diameter, double length, const v1::Material& material) {
+void fill_body_defaults(v1::Body& body, double diameter, double length, const v1::Material& material,
+                        const std::string& path) {
   if (body.shape_case() == v1::Body::SHAPE_NOT_SET || body.has_cylinder()) {
     auto& cylinder = *body.mutable_cylinder();
     if (!cylinder.has_diameter()) cylinder.set_diameter(diameter);
     if (!cylinder.has_length()) cylinder.set_length(length);
   }
-  fill_material_defaults(*body.mutable_material(), material);
+  fill_material_defaults(*body.mutable_material(), material, path + ".material");
 }
 
 double smallest_dimension(const v1::Body& body) {
@@ -110,14 +139,15 @@ void fill_defaults(v1::JobSpec& spec) {
     if (!p.has_friction()) p.set_friction(defaults::kPenetrationFriction);
     if (p.erosion() == v1::EROSION_MODE_UNSPECIFIED) p.set_erosion(v1::EROSION_TO_SPH);
     fill_body_defaults(*p.mutable_projectile(), defaults::kProjectileDiameter,
-                       defaults::kProjectileLength, defaults::table2_steel());
+                       defaults::kProjectileLength, defaults::table2_steel(), "penetration.projectile");
     if (p.target().shape_case() == v1::Body::SHAPE_NOT_SET || p.target().has_box()) {
       auto* box = p.mutable_target()->mutable_box();
       if (!box->has_size_x()) box->set_size_x(defaults::kTargetSize);
       if (!box->has_size_y()) box->set_size_y(defaults::kTargetSize);
       if (!box->has_size_z()) box->set_size_z(defaults::kTargetSize);
     }
-    fill_material_defaults(*p.mutable_target()->mutable_material(), defaults::table1_concrete());
+    fill_material_defaults(*p.mutable_target()->mutable_material(), defaults::table1_concrete(),
+                           "penetration.target.material");
     if (!numerics.has_element_size()) numerics.set_element_size(defaults::kPenetrationElementSize);
     if (!numerics.has_end_time()) numerics.set_end_time(defaults::kPenetrationEndTime);
   } else {
@@ -126,7 +156,7 @@ void fill_defaults(v1::JobSpec& spec) {
     if (!w.has_friction()) w.set_friction(defaults::kWallFriction);
     if (w.erosion() == v1::EROSION_MODE_UNSPECIFIED) w.set_erosion(v1::EROSION_OFF);
     fill_body_defaults(*w.mutable_body(), defaults::kSpecimenDiameter, defaults::kSpecimenLength,
-                       defaults::table1_concrete());
+                       defaults::table1_concrete(), "rigid_wall.body");
   }
   if (!numerics.has_threads()) numerics.set_threads(1);
   if (!numerics.has_time_step_scale()) numerics.set_time_step_scale(defaults::kTimeStepScale);
