@@ -22,6 +22,7 @@ void ElementForces::pass(Domain& domain, double dt) {
   first_bad_ = std::numeric_limits<long>::max();
   for (std::size_t p = 0; p < domain.parts.size(); ++p) {
     const Part& part = domain.parts[p];
+    if (domain.bodies[static_cast<std::size_t>(part.body)].rigid) continue;  // no element work in a rigid body
     const ElementPassResult r = std::visit(
         [&](const auto& material) { return calc_stress_and_force_for_elems(domain, part, material, dt, scratch_); },
         materials_[p]);
@@ -36,6 +37,16 @@ void ElementForces::initialize(State& state) {
   domain_ = &state.domain;
   scratch_.resize(state.domain.elements.size());
   pass(state.domain, 0.0);  // zero strain: only the stable step
+  // A rigid body's elements never deform: no step of theirs limits the run.
+  deformable_elements_ = 0;
+  for (const Part& part : state.domain.parts) {
+    if (state.domain.bodies[static_cast<std::size_t>(part.body)].rigid) {
+      for (std::size_t e = part.first_element; e < part.last_element; ++e)
+        state.domain.elements.stable_dt[e] = std::numeric_limits<double>::infinity();
+    } else {
+      deformable_elements_ += static_cast<long>(part.last_element - part.first_element);
+    }
+  }
 }
 
 void ElementForces::add_forces(State& state) {
@@ -62,7 +73,7 @@ void ElementForces::add_forces(State& state) {
 
 StepFailure ElementForces::after_positions(State& state) {
   pass(state.domain, state.clock.dt);
-  element_cycles_ += static_cast<long>(state.domain.elements.size());
+  element_cycles_ += deformable_elements_;
   return {};
 }
 

@@ -36,7 +36,9 @@ class ElementForces final : public Package {
   // "element N (part p)".
   static std::string describe_element(const Domain& domain, long element);
 
-  void persist(Archive& a) override { a(min_dt_, first_bad_, removed_at_pass_, element_cycles_, time_); }
+  void persist(Archive& a) override {
+    a(min_dt_, first_bad_, removed_at_pass_, element_cycles_, deformable_elements_, time_);
+  }
 
  private:
   void pass(Domain& domain, double dt);
@@ -48,6 +50,7 @@ class ElementForces final : public Package {
   long first_bad_ = std::numeric_limits<long>::max();
   long removed_at_pass_ = 0;  // elements eroded when the pass ran
   long element_cycles_ = 0;
+  long deformable_elements_ = 0;  // elements the pass updates (a rigid body's are not)
   double time_ = 0.0;
   mutable std::vector<double> partials_;
 };

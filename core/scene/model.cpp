@@ -14,6 +14,7 @@
 #include "fem/work_budget.hpp"
 #include "solver/solver.hpp"
 #include "fem/hex_geometry.hpp"
+#include "fem/rigid_body.hpp"
 #include "scene/body_shape.hpp"
 #include "scene/penetration_mesh.hpp"
 #include "scene/spec_estimates.hpp"
@@ -123,6 +124,7 @@ std::vector<Material> assemble_domain(Domain& domain, const std::vector<BodyMesh
     const auto [lo, hi] = std::minmax_element(bodies[i].mesh.z.begin(), bodies[i].mesh.z.end());
     body.initial_length = *hi - *lo;
     body.nose_length = bodies[i].nose_length;
+    body.rigid = bodies[i].rigid;
     domain.bodies.push_back(body);
     domain.parts.push_back(Part{body.first_element, body.last_element, static_cast<int>(i)});
     materials.push_back(bodies[i].material);
@@ -155,6 +157,7 @@ BodyMesh mesh_body(const v1::Body& body, double h, bool quarter) {
   BodyMesh out;
   out.mesh = mesh_body_shape(body, h, quarter);
   if (body.has_cylinder()) out.nose_length = nose_profile(body.cylinder()).length();
+  out.rigid = body.rigid();
   v1::Material material = body.material();
   out.written_density = material.density();
   if (body.has_mass()) material.set_density(body.mass() / body_mesh_volume(out.mesh, quarter));
@@ -284,6 +287,10 @@ std::unique_ptr<Solver> make_solver(Model& model) {
     view.wall = wall.get();
     solver->add(std::move(wall));
   }
+  // A rigid body after all of them: it turns the forces on its nodes into
+  // its own motion.
+  for (std::size_t b = 0; b < model.domain.bodies.size(); ++b)
+    if (model.domain.bodies[b].rigid) solver->add(std::make_unique<RigidBodyMotion>(model.domain, static_cast<int>(b)));
   if (model.erosion != v1::EROSION_OFF) {
     auto erosion = std::make_unique<ElementErosion>(model.domain, std::vector<int>{eroding}, ErosionCriteria{});
     if (view.contact) erosion->notify(view.contact);

@@ -75,6 +75,7 @@ struct BodyMesh {
   double velocity_z = 0.0;  // m/s
   double written_density = 0.0;  // kg/m^3, the spec's, before Body.mass scaled it
   double nose_length = 0.0;      // m, of a curved nose (0: flat or a box)
+  bool rigid = false;            // Body.rigid
 };
 
 // Assembles bodies into the domain: arrays, parts, masses, symmetry planes.

@@ -297,7 +297,8 @@ void validate_mass(const v1::Body& body, const std::string& path) {
 }
 
 void validate_body(const v1::Body& body, const std::string& path, double element_size) {
-  if (body.rigid()) throw SpecError(path + ".rigid", "rigid bodies are not supported yet; allowed: false");
+  if (body.rigid() && path != "penetration.projectile")
+    throw SpecError(path + ".rigid", "only the penetration scene's projectile may be rigid; allowed: false");
   if (body.has_cylinder()) {
     require_given(body.cylinder(), path + ".cylinder");
     require_range(body.cylinder().diameter(), 1e-4, 2.0, path + ".cylinder.diameter", "m");

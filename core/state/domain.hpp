@@ -62,6 +62,7 @@ struct Body {
   double initial_mass = 0.0;          // kg, of this model (not × symmetry)
   double initial_length = 0.0;        // m, extent along z
   double nose_length = 0.0;           // m, of a curved nose from its tip (0: flat)
+  bool rigid = false;                 // moves as one rigid body; its elements do no work
 };
 
 enum class HourglassKind { viscous, stiffness, physical };
