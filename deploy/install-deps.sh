@@ -13,6 +13,7 @@ packages=(
   python3-grpcio python3-protobuf python3-h5py python3-numpy python3-matplotlib python3-pytest python3-pandas
   clang libfuzzer-14-dev libomp-dev
   slurm-wlm munge
+  paraview python3-paraview xvfb xauth
 )
 if [ "${1:-}" = "container" ]; then
   packages+=(podman buildah debootstrap)

@@ -29,3 +29,6 @@ add_subdirectory(stress)
 
 # The paper's figures on a coarse mesh (issue 13).
 add_subdirectory(paper)
+
+# A result opened and rendered by ParaView (issue 10).
+add_subdirectory(paraview)
