@@ -19,8 +19,10 @@ here=$root/tests/sanitize
 
 # The core tests: everything but the integration tests, Python-only checks,
 # the stress sweep (its wall limit per scene is set for the Release build) and
-# paper.quick (campaigns through a daemon: the server tests below cover that path).
-not_core='^integration\.|^layering\.|^stress\.|^paper\.|^verification\.(cavity_expansion_reference|forrestal_band)$'
+# paper.quick (campaigns through a daemon: the server tests below cover that path)
+# and the ParaView rendering (pvpython reads the result; the crater run in it is
+# the coarse shot the core tests already cover).
+not_core='^integration\.|^layering\.|^stress\.|^paper\.|^paraview\.|^verification\.(cavity_expansion_reference|forrestal_band)$'
 # Left out of the fast subset: the long runs of a real mesh (20-180 s each
 # under ASan on 2 cores; 7.5 min for the whole core suite at -j2).
 slow='^(Velocities/PenetrationRange|PenetrationCrushedLayer|PenetrationSymmetry|TaylorBar)\.'
