@@ -18,8 +18,9 @@ each such scene's cause is listed in tests/stress/README.md.
     stress_sweep.py --count 200 --seed 1 --report report.md   # the benchmark
     stress_sweep.py --count 20 --seed 12                      # make test
 
-Exit status 0 when every scene passed, 1 otherwise. Nose shapes and
-obliquity are not in the spec yet (issue 10); they join the generator then.
+Exit status 0 when every scene passed, 1 otherwise. Half the penetration
+shots get a curved nose (hemisphere, ogive, cone); obliquity is not in the
+spec yet (issue 10).
 """
 from __future__ import annotations
 
