@@ -120,6 +120,37 @@ class Regimes(unittest.TestCase):
             self.assertTrue(all(b > a for a, b in zip(depths, depths[1:])), reading)
 
 
+class Noses(unittest.TestCase):
+    def test_nose_factors(self):
+        # Forrestal et al. (1994): N = (8 psi - 1) / (24 psi^2); the hemisphere is psi = 0.5.
+        self.assertAlmostEqual(forrestal.ogive_nose_factor(3.0), 23.0 / 216.0, places=15)
+        self.assertAlmostEqual(forrestal.ogive_nose_factor(0.5), 0.5, places=15)
+        self.assertEqual(forrestal.nose_factor_of_cylinder({"diameter": 0.005}), 1.0)
+        self.assertEqual(forrestal.nose_factor_of_cylinder({"nose": {"hemisphere": {}}}), 0.5)
+        self.assertIsNone(forrestal.nose_factor_of_cylinder({"nose": {"cone": {"half_angle": 30}}}))
+
+    def test_an_ogive_spec_takes_its_nose_factor_and_goes_deeper(self):
+        def spec(nose):
+            return {"penetration": {
+                "projectile": {"cylinder": {"diameter": 5.385e-3, "length": 0.0102054, "nose": nose},
+                               "mass": 1.102e-3, "material": {"density": 7850}},
+                "target": {"material": {"density": 2400, "hjc": {"fc": 43.1e6}}}}}
+        ogive = forrestal.parameters_of_spec(spec({"ogive": {"caliber_radius_head": 3}}))
+        flat = forrestal.parameters_of_spec(spec({"flat": {}}))
+        self.assertAlmostEqual(ogive["nose_factor"], 23.0 / 216.0, places=15)
+        self.assertEqual(ogive["mass"], 1.102e-3)
+        # A sharper nose meets less of the rho V^2 term: deeper once it is past the crater region
+        # (at 300 m/s the lowest reading stops in the crater, where N does not enter).
+        self.assertEqual(forrestal.band(300.0, **ogive)[0], forrestal.band(300.0, **flat)[0])
+        for velocity in (500.0, 1000.0):
+            self.assertGreater(forrestal.band(velocity, **ogive)[0], forrestal.band(velocity, **flat)[0])
+        # The band of the shot with the ogive at 500 m/s, as forrestal.py --nose-factor 0.1065 prints it.
+        lower, upper = forrestal.band(500.0, **ogive)
+        self.assertAlmostEqual(1e3 * lower, 11.22, delta=0.006)
+        self.assertAlmostEqual(1e3 * upper, 19.64, delta=0.006)
+        self.assertIsNone(forrestal.parameters_of_spec(spec({"cone": {"half_angle": 30}})))
+
+
 class Dimensions(unittest.TestCase):
     def test_replica_scaling(self):
         # lengths x k, mass x k^3, same V, fc, rho: every term of P is a length, so P scales by k

@@ -122,22 +122,47 @@ def in_band(depth, velocity, **parameters):
     return lower <= depth <= upper
 
 
+def ogive_nose_factor(caliber_radius_head):
+    """Forrestal et al. (1994): N = (8 psi - 1) / (24 psi^2) for a tangent ogive of CRH psi; the
+    hemisphere is psi = 0.5 (N = 0.5). The fit's S was made with such noses."""
+    psi = float(caliber_radius_head)
+    return (8.0 * psi - 1.0) / (24.0 * psi * psi)
+
+
+def nose_factor_of_cylinder(cylinder):
+    """N for a cylinder as a result echoes it: 1 for the flat nose (our choice, DESIGN §8.1), the
+    ogive formula for ogives and the hemisphere, None for a cone (not in this fit)."""
+    nose = cylinder.get("nose") or {}
+    if not nose or "flat" in nose:
+        return DEFAULT_NOSE_FACTOR
+    if "hemisphere" in nose:
+        return ogive_nose_factor(0.5)
+    if "ogive" in nose:
+        ogive = nose["ogive"]
+        return ogive_nose_factor(ogive.get("caliber_radius_head", ogive.get("caliberRadiusHead")))
+    return None
+
+
 def parameters_of_spec(spec):
     """The keywords of penetration_depth for a penetration spec as a result echoes it (resolved,
-    proto field names): the projectile's mass and shank radius, the target's fc and density.
-    None when the spec is not a flat-nosed cylinder into HJC concrete, for which the fit holds."""
+    proto field names): the projectile's mass and shank radius, its nose factor, the target's fc
+    and density. None when the spec is not a flat, hemispherical or ogive-nosed cylinder into HJC
+    concrete."""
     scene = spec.get("penetration")
     if not scene:
         return None
     projectile, target = scene.get("projectile", {}), scene.get("target", {})
     cylinder = projectile.get("cylinder")
     hjc = target.get("material", {}).get("hjc")
-    if not cylinder or not hjc or set(cylinder.get("nose", {})) - {"flat"}:
+    if not cylinder or not hjc:
+        return None
+    nose_factor = nose_factor_of_cylinder(cylinder)
+    if nose_factor is None:
         return None
     radius = 0.5 * cylinder["diameter"]
     mass = projectile.get("mass") or projectile["material"]["density"] * math.pi * radius ** 2 * cylinder["length"]
     return dict(mass=mass, radius=radius, fc=hjc["fc"], density=target["material"]["density"],
-                nose_factor=DEFAULT_NOSE_FACTOR)
+                nose_factor=nose_factor)
 
 
 def parse_velocities(text):
