@@ -8,6 +8,10 @@ namespace crater {
 namespace {
 // Parametric tolerance of "the projection lies on the face".
 constexpr double kOnFaceTolerance = 5e-3;
+// Newton settles in 1 step on a parallelogram and in 3-5 on a warped face
+// from its centre; the cap keeps a far point from jumping off the square.
+constexpr int kProjectionIterations = 16;
+constexpr double kLongestStep = 0.5;
 
 // The face's tangents x_ξ, x_η at (ξ, η) and the residual p − x(ξ, η).
 void tangents_and_residual(const double p[3], const double x[4][3], double xi, double eta, double* t_xi,
@@ -24,24 +28,45 @@ void tangents_and_residual(const double p[3], const double x[4][3], double xi, d
 }  // namespace
 
 bool project_on_face(const double p[3], const double x[4][3], Projection& out) {
+  // The closest point minimises |r|²/2. Its Hessian is the metric [a b; b c]
+  // less r·x_ξη off the diagonal (x_ξξ = x_ηη = 0 on a bilinear face).
+  // Gauss-Newton drops that term and converges only while |r|·|x_ξη| is
+  // below the metric: a point a face size off a warped face (an ogive's tip
+  // cap) leaves it wandering, and its last iterate gave a gap along a
+  // normal that does not pass through the point. Full Newton, steps capped
+  // at half the square, and no answer unless it settles.
+  double twist[3];
+  for (int d = 0; d < 3; ++d) twist[d] = 0.25 * (x[0][d] - x[1][d] + x[2][d] - x[3][d]);
   double xi = 0.0, eta = 0.0;
   double t_xi[3], t_eta[3], r[3];
-  for (int iteration = 0; iteration < 8; ++iteration) {
+  bool settled = false;
+  for (int iteration = 0; iteration < kProjectionIterations && !settled; ++iteration) {
     tangents_and_residual(p, x, xi, eta, t_xi, t_eta, r);
     const double a = t_xi[0] * t_xi[0] + t_xi[1] * t_xi[1] + t_xi[2] * t_xi[2];
-    const double b = t_xi[0] * t_eta[0] + t_xi[1] * t_eta[1] + t_xi[2] * t_eta[2];
     const double c = t_eta[0] * t_eta[0] + t_eta[1] * t_eta[1] + t_eta[2] * t_eta[2];
+    const double metric_b = t_xi[0] * t_eta[0] + t_xi[1] * t_eta[1] + t_xi[2] * t_eta[2];
     const double g_xi = t_xi[0] * r[0] + t_xi[1] * r[1] + t_xi[2] * r[2];
     const double g_eta = t_eta[0] * r[0] + t_eta[1] * r[1] + t_eta[2] * r[2];
-    const double det = a * c - b * b;
-    if (!(det > 0.0)) return false;
-    const double d_xi = (c * g_xi - b * g_eta) / det;
-    const double d_eta = (a * g_eta - b * g_xi) / det;
+    double b = metric_b - (r[0] * twist[0] + r[1] * twist[1] + r[2] * twist[2]);
+    double det = a * c - b * b;
+    if (!(det > 0.0)) {  // not convex here: the Gauss-Newton (metric) step
+      b = metric_b;
+      det = a * c - b * b;
+    }
+    if (!(det > 0.0) || !(a > 0.0)) return false;
+    double d_xi = (c * g_xi - b * g_eta) / det;
+    double d_eta = (a * g_eta - b * g_xi) / det;
+    const double longest = std::max(std::abs(d_xi), std::abs(d_eta));
+    if (longest > kLongestStep) {
+      d_xi *= kLongestStep / longest;
+      d_eta *= kLongestStep / longest;
+    }
     xi += d_xi;
     eta += d_eta;
     if (std::abs(xi) > 2.0 || std::abs(eta) > 2.0) return false;
-    if (std::abs(d_xi) + std::abs(d_eta) < 1e-10) break;
+    settled = std::abs(d_xi) + std::abs(d_eta) < 1e-10;
   }
+  if (!settled) return false;
   const double limit = 1.0 + kOnFaceTolerance;
   if (std::abs(xi) > limit || std::abs(eta) > limit) return false;
   xi = std::clamp(xi, -1.0, 1.0);

@@ -23,10 +23,10 @@ inline void gather_face_corners(const Nodes& nd, const int* q, double (&x)[4][3]
 }
 
 // Closest point of the bilinear face x (corners counter-clockwise seen from
-// outside, so n points out) to p, by Gauss-Newton from the centre (exact in
-// one step for a parallelogram, a few for a warped face). Returns false
-// when it does not settle on the face's parametric square (within a small
-// tolerance, then clamped onto it).
+// outside, so n points out) to p, by Newton from the centre (exact in one
+// step for a parallelogram, a few for a warped face). Returns false when it
+// does not settle, or settles off the face's parametric square (beyond a
+// small tolerance; within it the point is clamped onto the square).
 bool project_on_face(const double p[3], const double x[4][3], Projection& out);
 
 // The bilinear shape functions at the projection: the share of each corner.

@@ -13,11 +13,35 @@ namespace crater {
 namespace {
 
 double thickness_of(const ParticleArrays& p, std::size_t i) { return 0.5 * p.h0[i] / kSmoothingRatio; }
+
+double norm(const double* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+// The particle's velocity relative to the face point it projects on (into
+// rel), and the fastest corner's speed relative to that point: over a step,
+// the distance to the face changes by at most (|rel| + that speed) · Δt.
+double relative_motion(const NodeArrays& nd, const ParticleArrays& p, int i, const int* q, const double* w,
+                       double* rel) {
+  double point[3] = {0, 0, 0};
+  for (int k = 0; k < 4; ++k) {
+    point[0] += w[k] * nd.vx[q[k]];
+    point[1] += w[k] * nd.vy[q[k]];
+    point[2] += w[k] * nd.vz[q[k]];
+  }
+  rel[0] = p.vx[i] - point[0];
+  rel[1] = p.vy[i] - point[1];
+  rel[2] = p.vz[i] - point[2];
+  double fastest = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const double corner[3] = {nd.vx[q[k]] - point[0], nd.vy[q[k]] - point[1], nd.vz[q[k]] - point[2]};
+    fastest = std::max(fastest, norm(corner));
+  }
+  return fastest;
+}
 }  // namespace
 
 ParticleContact::ParticleContact(const Domain& domain, int projectile_body, double friction,
                                  std::size_t particle_count)
-    : friction_(friction), allowance_(particle_count, kUnknown) {
+    : friction_(friction), allowance_(particle_count, kUnknown), last_depth_(particle_count, kOutOfContact) {
   faces_.build(domain, domain.bodies[projectile_body]);
 }
 
@@ -55,8 +79,31 @@ ParticleContact::Hit ParticleContact::closest_face(const Domain& domain, double 
   return best;
 }
 
+double ParticleContact::pressed_depth(int i, double depth, double explained) {
+  // Only penetration the approach explains is pressed. A newborn particle's
+  // first overlap is allowed whole. After that, depth beyond what the last
+  // step's relative motion can account for (from the last cycle's depth, or
+  // from the contact zone's edge for a particle that was out of contact)
+  // comes from the geometry, not the motion: the particle passing from one
+  // face to the next across a kink of the faceted surface (a warped tip cap
+  // meeting its ring). Pressing it would push with a spring nothing loaded,
+  // handing out energy; it joins the allowance instead. The allowance only
+  // shrinks as the particle comes out.
+  double& allowance = allowance_[i];
+  double& last = last_depth_[i];
+  if (allowance == kUnknown) {
+    allowance = depth;
+  } else {
+    const double previous = last == kOutOfContact ? 0.0 : last;
+    allowance += std::max(0.0, depth - previous - explained);
+  }
+  last = depth;
+  allowance = std::min(allowance, std::max(0.0, depth));
+  return depth - allowance;
+}
+
 void ParticleContact::add_forces(Domain& domain, ParticleArrays& p, const std::vector<int>& active, double dt,
-                                 double stiffness_dt) {
+                                 double previous_dt, double stiffness_dt) {
   NodeArrays& nd = domain.nodes;
   particle_.clear();
   nodes_.clear();
@@ -81,19 +128,20 @@ void ParticleContact::add_forces(Domain& domain, ParticleArrays& p, const std::v
   for (const int i : active) {
     const double t = thickness_of(p, i);
     if (p.x[i] < lo_[0] - t || p.x[i] > hi_[0] + t || p.y[i] < lo_[1] - t || p.y[i] > hi_[1] + t ||
-        p.z[i] < lo_[2] - t || p.z[i] > hi_[2] + t)
+        p.z[i] < lo_[2] - t || p.z[i] > hi_[2] + t) {
+      last_depth_[i] = kOutOfContact;
       continue;
+    }
     const Hit hit = closest_face(domain, p.x[i], p.y[i], p.z[i], t);
-    if (hit.face < 0) continue;
-    // Only penetration the approach explains is pressed: the overlap found
-    // at first contact of a newborn particle is allowed, and the allowance
-    // only shrinks as the particle comes out.
-    double& allowance = allowance_[i];
-    if (allowance == kUnknown) allowance = hit.depth;
-    allowance = std::min(allowance, std::max(0.0, hit.depth));
-    const double pressed = hit.depth - allowance;
-    if (pressed <= 0.0) continue;
+    if (hit.face < 0) {
+      last_depth_[i] = kOutOfContact;
+      continue;
+    }
     const int* q = faces_.face_nodes(hit.face);
+    double rel[3];
+    const double corner_drift = relative_motion(nd, p, i, q, hit.weight, rel);
+    const double pressed = pressed_depth(i, hit.depth, previous_dt * (norm(rel) + corner_drift));
+    if (pressed <= 0.0) continue;
     double face_mass_inverse = 0.0;
     for (int k = 0; k < 4; ++k) face_mass_inverse += hit.weight[k] * hit.weight[k] / nd.mass[q[k]];
     const double face_mass = 1.0 / face_mass_inverse;
@@ -101,12 +149,6 @@ void ParticleContact::add_forces(Domain& domain, ParticleArrays& p, const std::v
     const double normal = penalty_force(kContactStiffnessScale, mass, stiffness_dt, pressed);
     double f[3] = {normal * hit.normal[0], normal * hit.normal[1], normal * hit.normal[2]};
     if (friction_ > 0.0) {
-      double rel[3] = {p.vx[i], p.vy[i], p.vz[i]};
-      for (int k = 0; k < 4; ++k) {
-        rel[0] -= hit.weight[k] * nd.vx[q[k]];
-        rel[1] -= hit.weight[k] * nd.vy[q[k]];
-        rel[2] -= hit.weight[k] * nd.vz[q[k]];
-      }
       const double vn = rel[0] * hit.normal[0] + rel[1] * hit.normal[1] + rel[2] * hit.normal[2];
       for (int c = 0; c < 3; ++c) rel[c] -= vn * hit.normal[c];
       const double speed = std::sqrt(rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]);

@@ -128,7 +128,8 @@ void SphCoupling::add_forces(Domain& domain, const Clock& clock) {
   }
   if (wall_.enabled) add_wall_forces(dt);
   if (projectile_contact_)
-    projectile_contact_->add_forces(domain, p, system_.active_particles(), dt, clock.initial_dt);
+    projectile_contact_->add_forces(domain, p, system_.active_particles(), dt, clock.previous_dt,
+                                    clock.initial_dt);
 }
 
 double SphCoupling::wall_thickness(std::size_t particle) const {
