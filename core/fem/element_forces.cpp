@@ -37,10 +37,19 @@ void ElementForces::initialize(State& state) {
   domain_ = &state.domain;
   scratch_.resize(state.domain.elements.size());
   pass(state.domain, 0.0);  // zero strain: only the stable step
-  // A rigid body's elements never deform: no step of theirs limits the run.
+  // A rigid body's elements never deform and get no stress update, but the
+  // step they allow at the start still bounds the run (stable_dt).
   deformable_elements_ = 0;
-  for (const Part& part : state.domain.parts) {
+  rigid_dt_ = std::numeric_limits<double>::infinity();
+  for (std::size_t p = 0; p < state.domain.parts.size(); ++p) {
+    const Part& part = state.domain.parts[p];
     if (state.domain.bodies[static_cast<std::size_t>(part.body)].rigid) {
+      const ElementPassResult r = std::visit(
+          [&](const auto& material) {
+            return calc_stress_and_force_for_elems(state.domain, part, material, 0.0, scratch_);
+          },
+          materials_[p]);
+      rigid_dt_ = std::min(rigid_dt_, r.min_stable_dt);
       for (std::size_t e = part.first_element; e < part.last_element; ++e)
         state.domain.elements.stable_dt[e] = std::numeric_limits<double>::infinity();
     } else {
@@ -101,7 +110,13 @@ double ElementForces::stable_dt(State& state, StepFailure& failure) {
                                    " (volume " + std::to_string(el.volume[first_bad_]) + " m^3)");
     return min_dt_;
   }
-  return domain.controls.time_step_scale * min_dt_;
+  // A rigid body's first step still bounds the run. The soft-constraint
+  // contact spring k = s m / Δt0² is taken at the run's first step: at the
+  // target's step (2.4 times the steel's) a rigid projectile's contact
+  // was 6 times softer than that of the steel body it stands for, and it
+  // sank 24% deeper. At the body's own step the spring is the same, and
+  // no longer step is stable with it.
+  return domain.controls.time_step_scale * std::min(min_dt_, rigid_dt_);
 }
 
 std::string ElementForces::describe_element(const Domain& domain, long element) {

@@ -24,8 +24,9 @@ class ElementForces final : public Package {
   void add_forces(State& state) override;
   // The element pass at x_{n+1} with v_{n+1/2}.
   StepFailure after_positions(State& state) override;
-  // time_step_scale × the smallest element step; fails on a live element
-  // left with a non-positive volume.
+  // time_step_scale × the smallest element step, a rigid body's included
+  // as it was at the start (see rigid_dt_); fails on a live element left
+  // with a non-positive volume.
   double stable_dt(State& state, StepFailure& failure) override;
   std::string describe_limit(const State& state) const override;
   EnergyTerms energies() const override;
@@ -37,7 +38,7 @@ class ElementForces final : public Package {
   static std::string describe_element(const Domain& domain, long element);
 
   void persist(Archive& a) override {
-    a(min_dt_, first_bad_, removed_at_pass_, element_cycles_, deformable_elements_, time_);
+    a(min_dt_, first_bad_, removed_at_pass_, element_cycles_, deformable_elements_, rigid_dt_, time_);
   }
 
  private:
@@ -51,6 +52,9 @@ class ElementForces final : public Package {
   long removed_at_pass_ = 0;  // elements eroded when the pass ran
   long element_cycles_ = 0;
   long deformable_elements_ = 0;  // elements the pass updates (a rigid body's are not)
+  // s: the smallest stable step of the rigid bodies' elements at zero
+  // strain, as if they were deformable (infinity: none is rigid).
+  double rigid_dt_ = std::numeric_limits<double>::infinity();
   double time_ = 0.0;
   mutable std::vector<double> partials_;
 };

@@ -1,8 +1,7 @@
 // Body.rigid (issue 10 item 3): the projectile as one rigid body driven by
 // the contact forces. Its momentum changes by exactly the contact impulse,
-// its nodes keep their distances, and its elements do no work. (Its depth
-// against an elastic projectile is a README figure: the penalty contact's
-// softness makes the rigid one go deeper, see there.)
+// its nodes keep their distances, and its elements do no work, and it goes
+// as deep as a stiff elastic projectile, its limit.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -94,6 +93,23 @@ TEST(RigidProjectile, MomentumToRoundOffNodesRigidAndNoElementWork) {
   // The element pass updated the target's elements only, every cycle.
   EXPECT_EQ(rigid.element_cycles, static_cast<double>(rigid.cycles) * static_cast<double>(rigid.target_elements));
   EXPECT_EQ(rigid.projectile_internal, 0.0);  // no stress in any of its elements
+}
+
+// A rigid body is the limit of an ever stiffer deformable one. At ten
+// times steel's modulus the elastic projectile's own compression (about
+// 0.01 of the depth at steel's, a README figure) is a tenth of that, so
+// the two depths must agree within 2%. The contact springs on both are
+// taken at the step the projectile's elements allow; at the target's
+// (the rigid body has none of its own) the spring was 60 times softer and
+// the rigid projectile sank tens of percent deeper.
+TEST(RigidProjectile, GoesAsDeepAsAStiffElasticProjectile) {
+  const std::string stiff = R"("material": {"density": 7850, "elastic": {"youngsModulus": 2e12, "poissonRatio": 0.3}})";
+  const Shot rigid = run(R"({"rigid": true, )" + stiff + "}");
+  const Shot elastic = run("{" + stiff + "}");
+  std::printf("depth at 20 us: rigid %.4f mm, elastic %.4f mm (%+.2f%%)\n", 1e3 * rigid.depth, 1e3 * elastic.depth,
+              100.0 * (rigid.depth / elastic.depth - 1.0));
+  EXPECT_NEAR(rigid.depth / elastic.depth, 1.0, 0.02);
+  EXPECT_LT(rigid.worst_energy, 0.03);
 }
 
 TEST(RigidProjectile, OnlyTheProjectileMayBeRigid) {
