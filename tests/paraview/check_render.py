@@ -37,6 +37,20 @@ SHOT = {
 }
 
 
+def render(xdmf, png, attempts=3):
+    """pvpython on a fresh Xvfb display. The X server's start-up can fail on a loaded machine
+    (xvfb-run picks a display and waits a fixed time for it), so a run that exits non-zero is
+    tried again, each failure printed; what a run that did complete drew is checked, never retried."""
+    for attempt in range(1, attempts + 1):
+        done = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "pvpython",
+                               str(HERE / "render_damage.py"), str(xdmf), str(png), "--size", "800x600"],
+                              capture_output=True, text=True, timeout=600)
+        if done.returncode == 0 or attempt == attempts:
+            return done
+        print(f"check_render: attempt {attempt} of pvpython under xvfb-run exited {done.returncode}:\n"
+              f"{done.stdout}\n{done.stderr}", file=sys.stderr)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--crater", default=os.path.join(os.environ.get("CRATER_BIN", "build/bin"), "crater"))
@@ -55,9 +69,7 @@ def main():
     with h5py.File(result, "r") as f:
         snapshots = sorted(float(f["fields"][k].attrs["time"]) for k in f["fields"])
     png = work / "damage.png"
-    done = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "pvpython",
-                           str(HERE / "render_damage.py"), str(result.with_suffix(".xdmf")), str(png),
-                           "--size", "800x600"], capture_output=True, text=True, timeout=600)
+    done = render(result.with_suffix(".xdmf"), png)
     seen = [json.loads(line) for line in done.stdout.splitlines() if line.startswith("{")]
     problems = []
     if done.returncode != 0 or not seen:
