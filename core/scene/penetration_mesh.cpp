@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "mesh/mesh.hpp"
+#include "scene/expected_penetration.hpp"
 
 namespace crater {
 
@@ -10,6 +11,13 @@ double projectile_diameter(const v1::PenetrationScene& scene) {
   const auto& p = scene.projectile();
   if (p.has_cylinder()) return p.cylinder().diameter();
   return std::max(p.box().size_x(), p.box().size_y());
+}
+
+double impact_zone_depth(const v1::PenetrationScene& scene) {
+  const double d = projectile_diameter(scene);
+  const std::optional<ForrestalShot> shot = forrestal_shot(scene);
+  if (!shot) return kZoneDepthInDiameters * d;
+  return forrestal_upper_depth(*shot) + kZoneDepthMarginInDiameters * d;
 }
 
 namespace {
@@ -32,7 +40,7 @@ TargetAxes penetration_target_axes(const v1::PenetrationScene& scene, double h, 
   TargetAxes axes;
   axes.x = lateral_axis(0.5 * box.size_x(), kZoneRadiusInDiameters * d, h, quarter);
   axes.y = lateral_axis(0.5 * box.size_y(), kZoneRadiusInDiameters * d, h, quarter);
-  const std::vector<double> depth = graded_axis(box.size_z(), kZoneDepthInDiameters * d, h, kGradingGrowth);
+  const std::vector<double> depth = graded_axis(box.size_z(), impact_zone_depth(scene), h, kGradingGrowth);
   for (auto it = depth.rbegin(); it != depth.rend(); ++it) axes.z.push_back(-*it);
   return axes;
 }

@@ -13,11 +13,20 @@ struct TargetAxes {
   std::vector<double> x, y, z;  // m, node coordinates along each axis
 };
 
-// Impact zone relative to the projectile diameter: deep enough for the
-// deepest shot (Forrestal's flat-nose estimate at 1400 m/s is ~25 mm ≈ 4.6 d
-// for the FSP) and wide enough for the crater around it.
+// Impact zone relative to the projectile diameter: wide enough for the
+// crater around the shot line (3.6 d across in the 500 m/s shot, README).
+// Its depth is the expected penetration, the upper edge of the Forrestal
+// band (DESIGN §8.1, with the projectile's own nose factor), plus a margin
+// for the crushed layer ahead of the nose, or the whole slab when that is
+// thinner. A target Forrestal does not cover (not HJC, or a box projectile)
+// takes the fixed depth.
 inline constexpr double kZoneRadiusInDiameters = 2.5;
+inline constexpr double kZoneDepthMarginInDiameters = 1.0;
 inline constexpr double kZoneDepthInDiameters = 6.0;
+
+// The impact zone's depth below the target's top face (m), before the
+// target's own thickness clips it.
+double impact_zone_depth(const v1::PenetrationScene& scene);
 // Cell-to-cell growth outside the zone: 15% keeps the graded elements
 // smooth enough not to reflect the outgoing wave.
 inline constexpr double kGradingGrowth = 1.15;
