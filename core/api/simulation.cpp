@@ -266,7 +266,9 @@ bool Simulation::Impl::advance() {
 }
 
 namespace {
-constexpr char kCheckpointMagic[] = "crater-checkpoint-2";
+// The version of the layout every package's persist() writes: raised with
+// any change to it, so an older checkpoint is refused by name.
+constexpr char kCheckpointMagic[] = "crater-checkpoint-3";
 }
 
 void Simulation::Impl::persist(Archive& a) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace crater {
 
@@ -82,6 +83,33 @@ bool project_on_face(const double p[3], const double x[4][3], Projection& out) {
   out.gap = r[0] * n[0] + r[1] * n[1] + r[2] * n[2];
   for (int d = 0; d < 3; ++d) out.normal[d] = n[d];
   return true;
+}
+
+bool project_on_boundary(const double p[3], const double x[4][3], const double outward[3], Projection& out) {
+  // Edge k runs from corner k to corner k+1; along it (ξ, η) go from the
+  // first corner's to the second's.
+  static constexpr double kCornerXi[4] = {-1, 1, 1, -1}, kCornerEta[4] = {-1, -1, 1, 1};
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 4; ++k) {
+    const double* a = x[k];
+    const double* b = x[(k + 1) % 4];
+    const double edge[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double length2 = edge[0] * edge[0] + edge[1] * edge[1] + edge[2] * edge[2];
+    if (!(length2 > 0.0)) continue;
+    const double t =
+        std::clamp(((p[0] - a[0]) * edge[0] + (p[1] - a[1]) * edge[1] + (p[2] - a[2]) * edge[2]) / length2, 0.0, 1.0);
+    const double r[3] = {p[0] - a[0] - t * edge[0], p[1] - a[1] - t * edge[1], p[2] - a[2] - t * edge[2]};
+    const double distance = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    if (!(distance < best)) continue;
+    best = distance;
+    const int next = (k + 1) % 4;
+    out.xi = kCornerXi[k] + t * (kCornerXi[next] - kCornerXi[k]);
+    out.eta = kCornerEta[k] + t * (kCornerEta[next] - kCornerEta[k]);
+    out.gap = distance;
+    for (int d = 0; d < 3; ++d) out.normal[d] = distance > 0.0 ? r[d] / distance : 0.0;
+  }
+  if (!(best > 0.0) || !std::isfinite(best)) return false;
+  return out.normal[0] * outward[0] + out.normal[1] * outward[1] + out.normal[2] * outward[2] > 0.0;
 }
 
 }  // namespace crater

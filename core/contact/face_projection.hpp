@@ -29,6 +29,15 @@ inline void gather_face_corners(const Nodes& nd, const int* q, double (&x)[4][3]
 // small tolerance; within it the point is clamped onto the square).
 bool project_on_face(const double p[3], const double x[4][3], Projection& out);
 
+// The closest point of the face's boundary (its four straight edges) to p,
+// for a point whose projection falls off the face: past a convex edge a
+// point near the surface projects onto neither face, and without this it
+// would feel no contact there until it met the next face already deep.
+// Sets (ξ, η) on the edge, the gap to the distance and the normal from the
+// edge point to p. False when p lies on the inner side of the face (the
+// mean plane's normal `outward`, pointing out) or on the edge itself.
+bool project_on_boundary(const double p[3], const double x[4][3], const double outward[3], Projection& out);
+
 // The bilinear shape functions at the projection: the share of each corner.
 inline void bilinear_weights(const Projection& proj, double (&w)[4]) {
   const double xi = proj.xi, eta = proj.eta;

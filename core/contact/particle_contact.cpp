@@ -67,7 +67,7 @@ ParticleContact::Hit ParticleContact::closest_face(const Domain& domain, double 
     double x[4][3];
     gather_face_corners(nd, q, x);
     Projection proj;
-    if (!project_on_face(p, x, proj)) continue;
+    if (!project_on_face(p, x, proj) && !project_on_boundary(p, x, n.data(), proj)) continue;
     const double gap = proj.gap;
     if (gap >= thickness || gap < -size || std::abs(gap) >= best_gap) continue;
     best_gap = std::abs(gap);
@@ -82,13 +82,14 @@ ParticleContact::Hit ParticleContact::closest_face(const Domain& domain, double 
 double ParticleContact::pressed_depth(int i, double depth, double explained) {
   // Only penetration the approach explains is pressed. A newborn particle's
   // first overlap is allowed whole. After that, depth beyond what the last
-  // step's relative motion can account for (from the last cycle's depth, or
-  // from the contact zone's edge for a particle that was out of contact)
-  // comes from the geometry, not the motion: the particle passing from one
-  // face to the next across a kink of the faceted surface (a warped tip cap
-  // meeting its ring). Pressing it would push with a spring nothing loaded,
-  // handing out energy; it joins the allowance instead. The allowance only
-  // shrinks as the particle comes out.
+  // step's approach along the normal can account for (from the last
+  // cycle's depth, or from the contact zone's edge for a particle that was
+  // out of contact) comes from the geometry, not the motion: the particle
+  // passing from one face to the next where the faceted surface is not
+  // the distance function it stands for (a warped tip cap, whose Newton
+  // projection did not settle one cycle). Pressing it would push with a
+  // spring nothing loaded, handing out energy; it joins the allowance
+  // instead. The allowance only shrinks as the particle comes out.
   double& allowance = allowance_[i];
   double& last = last_depth_[i];
   if (allowance == kUnknown) {
@@ -140,7 +141,8 @@ void ParticleContact::add_forces(Domain& domain, ParticleArrays& p, const std::v
     const int* q = faces_.face_nodes(hit.face);
     double rel[3];
     const double corner_drift = relative_motion(nd, p, i, q, hit.weight, rel);
-    const double pressed = pressed_depth(i, hit.depth, previous_dt * (norm(rel) + corner_drift));
+    const double approach = std::max(0.0, -(rel[0] * hit.normal[0] + rel[1] * hit.normal[1] + rel[2] * hit.normal[2]));
+    const double pressed = pressed_depth(i, hit.depth, previous_dt * (approach + corner_drift));
     if (pressed <= 0.0) continue;
     double face_mass_inverse = 0.0;
     for (int k = 0; k < 4; ++k) face_mass_inverse += hit.weight[k] * hit.weight[k] / nd.mass[q[k]];

@@ -2,7 +2,10 @@
 // Free SPH particles against the projectile's surface (DESIGN §3.4): each
 // active particle is a slave point with a contact thickness of half its
 // reference spacing, pressed against the projectile's exterior faces by a
-// soft-constraint penalty with regularised Coulomb friction. The reaction
+// soft-constraint penalty with regularised Coulomb friction. The distance
+// is to the nearest point of the surface: a face's interior, or past a
+// convex edge the edge itself (a sphere of that thickness against the
+// faceted body). The reaction
 // goes to the face's four nodes with the weights of the contact point, so
 // momentum is conserved exactly.
 #include <cstddef>

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <variant>
 
 #include "base/reductions.hpp"
@@ -50,8 +51,15 @@ void ElementForces::initialize(State& state) {
           },
           materials_[p]);
       rigid_dt_ = std::min(rigid_dt_, r.min_stable_dt);
-      for (std::size_t e = part.first_element; e < part.last_element; ++e)
-        state.domain.elements.stable_dt[e] = std::numeric_limits<double>::infinity();
+      ElementArrays& el = state.domain.elements;
+      for (std::size_t e = part.first_element; e < part.last_element; ++e) {
+        el.stable_dt[e] = std::numeric_limits<double>::infinity();
+        // That pass left round-off corner forces, which add_forces would
+        // hand the rigid body every cycle: the body takes contact forces only.
+        std::fill_n(&el.corner_fx[8 * e], 8, 0.0);
+        std::fill_n(&el.corner_fy[8 * e], 8, 0.0);
+        std::fill_n(&el.corner_fz[8 * e], 8, 0.0);
+      }
     } else {
       deformable_elements_ += static_cast<long>(part.last_element - part.first_element);
     }
@@ -114,8 +122,8 @@ double ElementForces::stable_dt(State& state, StepFailure& failure) {
   // contact spring k = s m / Δt0² is taken at the run's first step: at the
   // target's step (2.4 times the steel's) a rigid projectile's contact
   // was 6 times softer than that of the steel body it stands for, and it
-  // sank 24% deeper. At the body's own step the spring is the same, and
-  // no longer step is stable with it.
+  // sank 24% deeper. With the body's own step the spring, and the step it
+  // is stable at, are those of the deformable body.
   return domain.controls.time_step_scale * std::min(min_dt_, rigid_dt_);
 }
 
@@ -135,6 +143,7 @@ std::string ElementForces::describe_limit(const State& state) const {
   long smallest = 0;
   for (std::size_t e = 0; e < el.size(); ++e)
     if (el.alive[e] && el.stable_dt[e] < el.stable_dt[smallest]) smallest = static_cast<long>(e);
+  if (rigid_dt_ < el.stable_dt[smallest]) return "the rigid body's elements (their step at the start)";
   return describe_element(state.domain, smallest);
 }
 

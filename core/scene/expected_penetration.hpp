@@ -2,8 +2,10 @@
 // The depth a penetration shot can be expected to reach, before it runs:
 // the Forrestal et al. (1994) equation in the four readings of DESIGN §8.1,
 // for sizing the target's impact zone (DESIGN §4: "depth from the shot's
-// expected penetration with a margin"). tests/benchmark/forrestal.py is the
-// same equation, for judging results; this one only sizes meshes.
+// expected penetration with a margin"). client/python/crater/forrestal.py is
+// the same equation, for judging results; this one only sizes meshes, and
+// also takes cones (N = sin²θ, the flat nose at 90°), which the judging
+// side leaves out as outside the fit.
 #include <array>
 #include <optional>
 

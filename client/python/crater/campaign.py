@@ -96,7 +96,7 @@ def _forrestal_columns(result_path):
     from . import results
 
     result = results.load(result_path)
-    parameters = forrestal.parameters_of_spec(result.spec)
+    parameters = forrestal.parameters_of_spec(result.spec, mass=result.summary.get("projectile_mass"))
     if parameters is None:
         return {}
     velocity = result.spec["penetration"]["impact_velocity"]

@@ -143,11 +143,13 @@ def nose_factor_of_cylinder(cylinder):
     return None
 
 
-def parameters_of_spec(spec):
+def parameters_of_spec(spec, mass=None):
     """The keywords of penetration_depth for a penetration spec as a result echoes it (resolved,
     proto field names): the projectile's mass and shank radius, its nose factor, the target's fc
     and density. None when the spec is not a flat, hemispherical or ogive-nosed cylinder into HJC
-    concrete."""
+    concrete. `mass` (kg, the whole body) is the one the run had: a result's /summary
+    `projectile_mass`. Without it, the spec's `mass`, or the density times the shank's volume over
+    the whole length, which is right for a flat nose only (a nose is less than its cylinder)."""
     scene = spec.get("penetration")
     if not scene:
         return None
@@ -160,7 +162,8 @@ def parameters_of_spec(spec):
     if nose_factor is None:
         return None
     radius = 0.5 * cylinder["diameter"]
-    mass = projectile.get("mass") or projectile["material"]["density"] * math.pi * radius ** 2 * cylinder["length"]
+    if mass is None:
+        mass = projectile.get("mass") or projectile["material"]["density"] * math.pi * radius ** 2 * cylinder["length"]
     return dict(mass=mass, radius=radius, fc=hjc["fc"], density=target["material"]["density"],
                 nose_factor=nose_factor)
 
