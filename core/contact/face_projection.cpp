@@ -9,8 +9,10 @@ namespace crater {
 namespace {
 // Parametric tolerance of "the projection lies on the face".
 constexpr double kOnFaceTolerance = 5e-3;
-// Newton settles in 1 step on a parallelogram and in 3-5 on a warped face
-// from its centre; the cap keeps a far point from jumping off the square.
+// Steps are capped at half the square, so a far point cannot jump off it:
+// on a parallelogram Newton's step is exact, and a projection at |ξ| or
+// |η| up to 2 takes at most 4 capped steps and one to confirm; a warped
+// face takes a few more.
 constexpr int kProjectionIterations = 16;
 constexpr double kLongestStep = 0.5;
 

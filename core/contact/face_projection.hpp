@@ -23,8 +23,8 @@ inline void gather_face_corners(const Nodes& nd, const int* q, double (&x)[4][3]
 }
 
 // Closest point of the bilinear face x (corners counter-clockwise seen from
-// outside, so n points out) to p, by Newton from the centre (exact in one
-// step for a parallelogram, a few for a warped face). Returns false when it
+// outside, so n points out) to p, by Newton from the centre (its step is
+// exact on a parallelogram, capped at half the square). Returns false when it
 // does not settle, or settles off the face's parametric square (beyond a
 // small tolerance; within it the point is clamped onto the square).
 bool project_on_face(const double p[3], const double x[4][3], Projection& out);
