@@ -13,6 +13,7 @@
 #include "api/simulation.hpp"
 #include "io/result_summary.hpp"
 #include "state/history.hpp"
+#include "verification/model_runner.hpp"
 
 namespace crater {
 namespace {
@@ -37,7 +38,7 @@ struct Shot {
 Shot run(const std::string& projectile) {
   Simulation simulation(parse_spec_json(shot(projectile)), 1);
   const FieldSnapshot before = simulation.snapshot();
-  const auto path = std::filesystem::temp_directory_path() / "crater-rigid-projectile.h5";
+  const auto path = testing::unique_result_path("crater-rigid-projectile");  // each test its own file: ctest runs them at once
   const RunResult result = simulation.run(path);
   EXPECT_EQ(result.status, RunStatus::completed) << result.message;
   const SummaryFigures summary = read_result_summary(path.string());
