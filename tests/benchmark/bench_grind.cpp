@@ -1,7 +1,10 @@
 // Grind time of the explicit element cycle: µs per element-cycle for a
-// ~100k-element elastic and J2 block striking the rigid wall, on one thread
-// and on two. Compare with LULESH's ~0.34 µs per zone-cycle on one core of
-// these machines (DESIGN §7). Run by hand: build/bin/bench_grind [cycles].
+// ~100k-element elastic, J2 and HJC block striking the rigid wall, on one
+// thread and on two, and the two-thread speed-up of each. Compare with
+// LULESH's ~0.34 µs per zone-cycle on one core of these machines (DESIGN §7).
+// Each figure is printed for people and once more as one JSON line (for
+// comparing commits: `make bench`, with CRATER_COMMIT naming the build).
+//   build/bin/bench_grind [cycles]
 #include <omp.h>
 
 #include <cstdio>
@@ -21,7 +24,14 @@ std::string block_spec(const char* material) {
          material + R"(}}, "numerics": {"elementSize": 0.001, "fullModel": true, "endTime": 1e-3}})";
 }
 
-void measure(const char* name, const char* material, int cycles, int threads) {
+// The build this figure belongs to, from the environment (make bench sets it).
+const char* commit() {
+  const char* c = std::getenv("CRATER_COMMIT");
+  return c ? c : "";
+}
+
+// µs per element-cycle of `cycles` steps after a warm-up; < 0 if a step failed.
+double grind(const char* name, const char* material, int cycles, int threads) {
   using namespace crater;
   const v1::JobSpec spec = resolve_spec(parse_spec_json(block_spec(material)));
   auto model = build_model(spec);
@@ -37,25 +47,46 @@ void measure(const char* name, const char* material, int cycles, int threads) {
     const StepFailure f = solver.step();
     if (f.failed) {
       std::printf("%s failed: %s\n", name, f.message.c_str());
-      return;
+      return -1.0;
     }
   }
   const double seconds = omp_get_wtime() - start;
   const double element_cycles = static_cast<double>(elements.element_cycles() - before);
-  std::printf("%-8s %7zu elements  %d thread(s)  %6.3f us/element-cycle  (%d cycles in %.2f s)\n", name,
-              model->domain.elements.size(), threads, 1e6 * seconds / element_cycles, cycles, seconds);
+  const double us = 1e6 * seconds / element_cycles;
+  const std::size_t count = model->domain.elements.size();
+  std::printf("%-8s %7zu elements  %d thread(s)  %6.3f us/element-cycle  (%d cycles in %.2f s)\n", name, count,
+              threads, us, cycles, seconds);
+  std::printf(R"({"benchmark": "grind", "commit": "%s", "material": "%s", "threads": %d, "elements": %zu, )"
+              R"("us_per_element_cycle": %.4f})"
+              "\n",
+              commit(), name, threads, count, us);
+  return us;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   const int cycles = argc > 1 ? std::atoi(argv[1]) : 200;
-  const char* elastic = R"({"density": 7850, "elastic": {"youngsModulus": 2e11, "poissonRatio": 0.3}})";
-  const char* plastic = R"({"density": 7850, "bilinear": {"youngsModulus": 2e11, "poissonRatio": 0.3,)"
-                        R"( "yieldStress": 9.9e8, "tangentModulus": 1.5e10}})";
-  for (int threads : {1, 2}) {
-    measure("elastic", elastic, cycles, threads);
-    measure("J2", plastic, cycles, threads);
+  struct Block {
+    const char* name;
+    const char* material;
+  };
+  const Block blocks[] = {
+      {"elastic", R"({"density": 7850, "elastic": {"youngsModulus": 2e11, "poissonRatio": 0.3}})"},
+      {"J2", R"({"density": 7850, "bilinear": {"youngsModulus": 2e11, "poissonRatio": 0.3,)"
+             R"( "yieldStress": 9.9e8, "tangentModulus": 1.5e10}})"},
+      {"HJC", R"({"hjc": {}})"},  // Table 1 concrete
+  };
+  int status = 0;
+  for (const Block& b : blocks) {
+    const double one = grind(b.name, b.material, cycles, 1), two = grind(b.name, b.material, cycles, 2);
+    if (one < 0.0 || two < 0.0) {
+      status = 1;
+      continue;
+    }
+    std::printf(R"({"benchmark": "grind_speedup", "commit": "%s", "material": "%s", "speedup_2_threads": %.3f})"
+                "\n",
+                commit(), b.name, one / two);
   }
-  return 0;
+  return status;
 }

@@ -2,7 +2,9 @@
 // particles (default 37³ = 50 653, spacing 1 mm, h = 1.2 mm) under a
 // converging velocity field, a ring of bound particles around it, run
 // through the full cycle (pair forces, leapfrog, neighbour search + state).
-// Reports µs per particle-step and the share of the neighbour search.
+// Reports µs per particle-step and the share of the neighbour search, on
+// one thread and on two (or on --threads only), and the two-thread speed-up;
+// each figure also as one JSON line (`make bench`, CRATER_COMMIT names the build).
 //
 //   bench_sph [--side N] [--cycles N] [--threads N]
 #include <omp.h>
@@ -18,14 +20,16 @@
 #include "scene/model.hpp"
 #include "sph/sph_system.hpp"
 
-int main(int argc, char** argv) {
-  int side = 37, cycles = 20, threads = 0;
-  for (int a = 1; a + 1 < argc; a += 2) {
-    if (!std::strcmp(argv[a], "--side")) side = std::atoi(argv[a + 1]);
-    else if (!std::strcmp(argv[a], "--cycles")) cycles = std::atoi(argv[a + 1]);
-    else if (!std::strcmp(argv[a], "--threads")) threads = std::atoi(argv[a + 1]);
-  }
-  if (threads > 0) omp_set_num_threads(threads);
+namespace {
+
+const char* commit() {
+  const char* c = std::getenv("CRATER_COMMIT");
+  return c ? c : "";
+}
+
+// µs per particle-step of `cycles` full cycles on `threads`; < 0 on failure.
+double particle_step(int side, int cycles, int threads) {
+  omp_set_num_threads(threads);
   using namespace crater;
   const HjcMaterial concrete = std::get<HjcMaterial>(to_material(defaults::table1_concrete()));
   // The block plus two layers of bound particles on its four sides and bottom.
@@ -68,7 +72,7 @@ int main(int argc, char** argv) {
     state = system.update_state(dt, Material{concrete});
     if (!state.ok()) {
       std::fprintf(stderr, "failed: %s (particle %ld)\n", state.message.c_str(), state.first_bad_particle);
-      return 1;
+      return -1.0;
     }
     previous = dt;
     dt = state.stable_dt;
@@ -86,5 +90,28 @@ int main(int argc, char** argv) {
   std::printf("grind %.3f us/particle-step (best cycle %.3f)  neighbour search %.0f%%, forces+state %.0f%%  wall %.3f s\n",
               1e6 * wall / steps, 1e6 * best_cycle / static_cast<double>(system.active_count()),
               100.0 * neighbours / (neighbours + forces), 100.0 * forces / (neighbours + forces), wall);
+  const double us = 1e6 * wall / steps;
+  std::printf(R"({"benchmark": "sph", "commit": "%s", "threads": %d, "active": %zu, "us_per_particle_step": %.4f, )"
+              R"("neighbour_share": %.3f})"
+              "\n",
+              commit(), threads, system.active_count(), us, neighbours / (neighbours + forces));
+  return us;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int side = 37, cycles = 20, threads = 0;
+  for (int a = 1; a + 1 < argc; a += 2) {
+    if (!std::strcmp(argv[a], "--side")) side = std::atoi(argv[a + 1]);
+    else if (!std::strcmp(argv[a], "--cycles")) cycles = std::atoi(argv[a + 1]);
+    else if (!std::strcmp(argv[a], "--threads")) threads = std::atoi(argv[a + 1]);
+  }
+  if (threads > 0) return particle_step(side, cycles, threads) < 0.0 ? 1 : 0;
+  const double one = particle_step(side, cycles, 1), two = particle_step(side, cycles, 2);
+  if (one < 0.0 || two < 0.0) return 1;
+  std::printf(R"({"benchmark": "sph_speedup", "commit": "%s", "speedup_2_threads": %.3f})"
+              "\n",
+              commit(), one / two);
   return 0;
 }
