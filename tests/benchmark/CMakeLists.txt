@@ -17,3 +17,8 @@ add_test(NAME verification.cavity_expansion_reference
 # and each reading is continuous where the projectile starts to stop in the crater.
 add_test(NAME verification.forrestal_band
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_forrestal.py)
+
+# work_precision.py's Richardson extrapolation recovers exact power laws and
+# refuses to extrapolate outside the asymptotic range.
+add_test(NAME verification.work_precision_extrapolation
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_work_precision.py)

@@ -50,40 +50,43 @@ def runs_of(campaign_dir):
                "end": result.summary.get("end_reason", "")}
 
 
+LOWEST_ORDER, HIGHEST_ORDER = 0.01, 10.0  # the bisection's bracket for p
+
+
 def observed_order(h, d):
-    """The p with (d1-d2)/(d2-d3) = (h1^p-h2^p)/(h2^p-h3^p) for h1 > h2 > h3, or None."""
-    ratio_measured = (d[0] - d[1]) / (d[1] - d[2]) if d[1] != d[2] else math.inf
-    if not ratio_measured > 0.0 or math.isinf(ratio_measured):
-        return None  # not monotone: no power law through the three
+    """(p, why) with (d1-d2)/(d2-d3) = (h1^p-h2^p)/(h2^p-h3^p) for h1 > h2 > h3; p None when no
+    p in [0.01, 10] fits, and then `why` says how the depths behave."""
+    steps = (d[0] - d[1], d[1] - d[2])
+    if steps[0] * steps[1] <= 0.0:
+        return None, "the depth oscillates" if steps[0] * steps[1] < 0.0 else "a step without change"
 
     def ratio(p):
         return (h[0] ** p - h[1] ** p) / (h[1] ** p - h[2] ** p)
 
-    low, high = 0.01, 10.0  # ratio(p) grows with p
-    if not ratio(low) <= ratio_measured <= ratio(high):
-        return None
+    measured, low, high = steps[0] / steps[1], LOWEST_ORDER, HIGHEST_ORDER  # ratio(p) grows with p
+    if measured < ratio(low):
+        return None, f"observed order p below {LOWEST_ORDER}: the change barely shrinks, or grows, with refinement"
+    if measured > ratio(high):
+        return None, f"observed order p above {HIGHEST_ORDER}"
     for _ in range(100):
         mid = 0.5 * (low + high)
-        low, high = (mid, high) if ratio(mid) < ratio_measured else (low, mid)
-    return 0.5 * (low + high)
+        low, high = (mid, high) if ratio(mid) < measured else (low, mid)
+    p = 0.5 * (low + high)
+    return p, f"observed order p = {p:.2f}"
 
 
 def extrapolate(group):
-    """(d0, p, why) of a group sorted coarse to fine; d0 None outside the asymptotic range, and
-    then `why` says how the three finest depths behave."""
+    """(d0, p, why) of a group sorted coarse to fine; d0 None outside the asymptotic range
+    (p < MIN_ORDER or no p), and then `why` says how the three finest depths behave."""
     if len(group) < 3:
         return None, None, "fewer than three sizes"
     h = [run["h"] for run in group[-3:]]
     d = [run["depth"] for run in group[-3:]]
-    p = observed_order(h, d)
-    if p is None:
-        steps = (d[1] - d[0], d[2] - d[1])
-        grows = steps[0] * steps[1] > 0 and abs(steps[1]) >= abs(steps[0])
-        return None, None, "the change grows with refinement" if grows else "the depth oscillates"
-    if p < MIN_ORDER:
-        return None, p, f"observed order p = {p:.2f}"
+    p, why = observed_order(h, d)
+    if p is None or p < MIN_ORDER:
+        return None, p, why
     c = (d[1] - d[2]) / (h[1] ** p - h[2] ** p)
-    return d[2] - c * h[2] ** p, p, f"observed order p = {p:.2f}"
+    return d[2] - c * h[2] ** p, p, why
 
 
 def groups_of(runs):
