@@ -268,7 +268,7 @@ bool Simulation::Impl::advance() {
 namespace {
 // The version of the layout every package's persist() writes: raised with
 // any change to it, so an older checkpoint is refused by name.
-constexpr char kCheckpointMagic[] = "crater-checkpoint-3";
+constexpr char kCheckpointMagic[] = "crater-checkpoint-4";  // 4: 35 history names
 }
 
 void Simulation::Impl::persist(Archive& a) {

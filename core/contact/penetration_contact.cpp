@@ -293,17 +293,20 @@ void find_pairs(const NodeArrays& nd, const std::vector<int>& slaves, const Surf
   for (long s = 0; s < count; ++s) find_pair(nd, slaves[s], masters, c, law, pairs[s]);
 }
 
-// Flags the projectile's nodes on its nose (from the lowest z at the start
-// to the shoulder of a curved nose, or the leading face of a flat one, within
-// a millionth of its length): the nose of the budget.
+// Flags the projectile's nodes on its nose (from its tip at the start, the
+// foremost point along its axis, to the shoulder of a curved nose, or the
+// leading face of a flat one, within a millionth of its length): the nose of
+// the budget. Along the axis, so that a tilted projectile's nose is its nose.
 void mark_leading_face(const Domain& domain, const Body& projectile, std::vector<std::uint8_t>& nose) {
   const NodeArrays& nd = domain.nodes;
   nose.assign(nd.size(), 0);
-  double front = std::numeric_limits<double>::infinity();
-  for (std::size_t n = projectile.first_node; n < projectile.last_node; ++n) front = std::min(front, nd.z[n]);
+  const double* a = projectile.axis;
+  auto ahead = [&](std::size_t n) { return nd.x[n] * a[0] + nd.y[n] * a[1] + nd.z[n] * a[2]; };
+  double front = -std::numeric_limits<double>::infinity();
+  for (std::size_t n = projectile.first_node; n < projectile.last_node; ++n) front = std::max(front, ahead(n));
   const double tolerance = 1e-6 * projectile.initial_length;
   for (std::size_t n = projectile.first_node; n < projectile.last_node; ++n)
-    nose[n] = nd.z[n] <= front + projectile.nose_length + tolerance ? 1 : 0;
+    nose[n] = ahead(n) >= front - projectile.nose_length - tolerance ? 1 : 0;
 }
 
 }  // namespace

@@ -34,6 +34,37 @@ void Mesh::translate(double dx, double dy, double dz) {
   for (auto& v : z) v += dz;
 }
 
+void Mesh::rotate_about_y(double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  for (std::size_t n = 0; n < node_count(); ++n) {
+    const double px = x[n], pz = z[n];
+    x[n] = px * c - pz * s;
+    z[n] = px * s + pz * c;
+  }
+}
+
+Mesh half_with_positive_y(const Mesh& mesh, double tolerance) {
+  Mesh half;
+  std::vector<int> renumbered(mesh.node_count(), -1);
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    const int* nodes = &mesh.connectivity[8 * e];
+    double centre = 0.0;
+    for (int i = 0; i < 8; ++i) centre += mesh.y[nodes[i]];
+    if (!(centre > 0.0)) continue;
+    std::array<int, 8> kept;
+    for (int i = 0; i < 8; ++i) {
+      int& n = renumbered[nodes[i]];
+      if (n < 0) {
+        const double y = std::abs(mesh.y[nodes[i]]) <= tolerance ? 0.0 : mesh.y[nodes[i]];
+        n = half.add_node(mesh.x[nodes[i]], y, mesh.z[nodes[i]]);
+      }
+      kept[i] = n;
+    }
+    half.add_element(kept);
+  }
+  return half;
+}
+
 std::vector<double> uniform_axis(double from, double to, int cells) {
   std::vector<double> axis(static_cast<std::size_t>(cells) + 1);
   for (int i = 0; i <= cells; ++i) axis[i] = from + (to - from) * i / cells;

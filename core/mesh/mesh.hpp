@@ -21,7 +21,15 @@ struct Mesh {
   // Appends another mesh (node indices shifted).
   void append(const Mesh& other);
   void translate(double dx, double dy, double dz);
+  // Turns the mesh by `angle` (rad) about the y axis through the origin:
+  // (x, z) -> (x cos a - z sin a, x sin a + z cos a), so -z turns toward +x.
+  void rotate_about_y(double angle);
 };
+
+// The elements of `mesh` whose centre has y > 0 and the nodes they use, in
+// their order: the half model of a body symmetric about y = 0. Nodes within
+// `tolerance` of y = 0 are put on it exactly (its symmetry plane).
+Mesh half_with_positive_y(const Mesh& mesh, double tolerance);
 
 // Coordinates from `from` to `to` in `cells` equal steps.
 std::vector<double> uniform_axis(double from, double to, int cells);

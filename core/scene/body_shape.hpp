@@ -5,6 +5,7 @@
 #include "crater/v1/job.pb.h"
 #include "mesh/mesh.hpp"
 #include "mesh/nose_profile.hpp"
+#include "state/symmetry_planes.hpp"
 
 namespace crater {
 
@@ -14,10 +15,12 @@ NoseProfile nose_profile(const v1::Cylinder& cylinder);
 // Geometric volume of the whole body: the shank, the nose, or the box.
 double body_volume(const v1::Body& body);
 
-// The body's mesh at element size h; `quarter` keeps x >= 0, y >= 0.
-Mesh mesh_body_shape(const v1::Body& body, double h, bool quarter);
+// The body's mesh at element size h, centred on the z axis, the part of it
+// on the positive side of each of `planes` (x >= 0 and y >= 0 for a quarter
+// model, y >= 0 for a half one).
+Mesh mesh_body_shape(const v1::Body& body, double h, const SymmetryPlanes& planes);
 
 // Elements of that mesh, without building it.
-double body_element_count(const v1::Body& body, double h, bool quarter);
+double body_element_count(const v1::Body& body, double h, const SymmetryPlanes& planes);
 
 }  // namespace crater

@@ -12,6 +12,8 @@ namespace crater::defaults {
 // The paper's penetration shot.
 inline constexpr double kPenetrationVelocity = 500.0;        // m/s
 inline constexpr double kPenetrationFriction = 0.2;
+inline constexpr double kPenetrationObliquity = 0.0;  // degrees: normal incidence
+inline constexpr double kMaxObliquity = 80.0;        // degrees: beyond it the shot grazes the face
 inline constexpr double kProjectileDiameter = 5.385e-3;      // m, STANAG 2920 FSP
 inline constexpr double kProjectileLength = 6.16e-3;         // m, gives 1.102 g of Table 2 steel
 inline constexpr double kTargetSize = 0.1;                   // m, concrete cube

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "contact/penetration_contact.hpp"
 #include "coupling/sph_coupling.hpp"
@@ -18,23 +19,71 @@ const SphSystem* body_particles(const Model& model) {
 }
 }  // namespace
 
-double HistorySampler::projectile_velocity() const {
+std::array<double, 3> HistorySampler::projectile_velocity_vector() const {
   const Domain& d = model_.domain;
   const Body& body = d.bodies[model_.projectile_body];
-  double momentum = 0.0, mass = 0.0;
+  std::array<double, 3> momentum{};
+  double mass = 0.0;
   for (std::size_t n = body.first_node; n < body.last_node; ++n) {
     if (!d.nodes.active[n]) continue;
-    momentum += d.nodes.mass[n] * d.nodes.vz[n];
+    momentum[0] += d.nodes.mass[n] * d.nodes.vx[n];
+    momentum[1] += d.nodes.mass[n] * d.nodes.vy[n];
+    momentum[2] += d.nodes.mass[n] * d.nodes.vz[n];
     mass += d.nodes.mass[n];
   }
   if (const SphSystem* sph = body_particles(model_)) {
     const ParticleArrays& p = sph->particles();
     for (const int a : sph->active_particles()) {
-      momentum += p.mass[a] * p.vz[a];
+      momentum[0] += p.mass[a] * p.vx[a];
+      momentum[1] += p.mass[a] * p.vy[a];
+      momentum[2] += p.mass[a] * p.vz[a];
       mass += p.mass[a];
     }
   }
-  return mass > 0.0 ? -momentum / mass : 0.0;
+  if (!(mass > 0.0)) return {0.0, 0.0, 0.0};
+  return {momentum[0] / mass, momentum[1] / mass, momentum[2] / mass};
+}
+
+double HistorySampler::projectile_velocity() const {
+  const std::array<double, 3> v = projectile_velocity_vector();
+  const std::array<double, 3>& a = model_.impact_direction;
+  return v[0] * a[0] + v[1] * a[1] + v[2] * a[2];
+}
+
+double HistorySampler::projectile_pitch() const {
+  const Domain& d = model_.domain;
+  const Body& body = d.bodies[model_.projectile_body];
+  const std::vector<double>&x0 = model_.projectile_start_x, &z0 = model_.projectile_start_z;
+  double mass = 0.0, now[2] = {0.0, 0.0}, start[2] = {0.0, 0.0};
+  for (std::size_t n = body.first_node; n < body.last_node; ++n) {
+    if (!d.nodes.active[n]) continue;
+    const double m = d.nodes.mass[n];
+    const std::size_t i = n - body.first_node;
+    mass += m;
+    now[0] += m * d.nodes.x[n];
+    now[1] += m * d.nodes.z[n];
+    start[0] += m * x0[i];
+    start[1] += m * z0[i];
+  }
+  if (!(mass > 0.0)) return 0.0;
+  for (int k = 0; k < 2; ++k) {
+    now[k] /= mass;
+    start[k] /= mass;
+  }
+  // The rotation R(φ) (x, z) = (x cos φ - z sin φ, x sin φ + z cos φ) that
+  // best carries the start r0 onto now r (both about their centres)
+  // maximises Σ m r·R r0 = cos φ Σ m (x x0 + z z0) + sin φ Σ m (z x0 - x z0).
+  double along = 0.0, across = 0.0;
+  for (std::size_t n = body.first_node; n < body.last_node; ++n) {
+    if (!d.nodes.active[n]) continue;
+    const double m = d.nodes.mass[n];
+    const std::size_t i = n - body.first_node;
+    const double x = d.nodes.x[n] - now[0], z = d.nodes.z[n] - now[1];
+    const double sx = x0[i] - start[0], sz = z0[i] - start[1];
+    along += m * (x * sx + z * sz);
+    across += m * (z * sx - x * sz);
+  }
+  return std::atan2(across, along);
 }
 
 double HistorySampler::penetration_depth() const {
@@ -83,6 +132,10 @@ HistoryRow HistorySampler::sample(Solver& solver, double wall_time) {
   // 0, so that every history column stays finite.
   set("dt", std::isfinite(solver.dt()) ? solver.dt() : 0.0);
   set("projectile_velocity", projectile_velocity());
+  const std::array<double, 3> velocity = projectile_velocity_vector();
+  set("projectile_velocity_normal", -velocity[2]);
+  set("projectile_velocity_tangential", velocity[0]);
+  set("projectile_pitch", projectile_pitch() * 180.0 / std::numbers::pi);
   set("penetration_depth", penetration_depth());
   set("target_mass", s * target_mass);
   set("sph_mass", s * sph_mass);

@@ -16,6 +16,7 @@
 #include "fem/hex_geometry.hpp"
 #include "fem/rigid_body.hpp"
 #include "scene/body_shape.hpp"
+#include "scene/model_symmetry.hpp"
 #include "scene/penetration_mesh.hpp"
 #include "scene/spec_estimates.hpp"
 
@@ -98,7 +99,8 @@ void initialise_elements(Domain& domain, const std::vector<Material>& materials)
 
 }  // namespace
 
-std::vector<Material> assemble_domain(Domain& domain, const std::vector<BodyMesh>& bodies, bool quarter) {
+std::vector<Material> assemble_domain(Domain& domain, const std::vector<BodyMesh>& bodies,
+                                      const SymmetryPlanes& planes) {
   std::vector<Material> materials;
   Mesh all;
   std::vector<std::size_t> node_start, element_start;
@@ -113,7 +115,7 @@ std::vector<Material> assemble_domain(Domain& domain, const std::vector<BodyMesh
   nd.x = all.x;
   nd.y = all.y;
   nd.z = all.z;
-  domain.symmetry = quarter ? SymmetryPlanes{true, true} : SymmetryPlanes{};
+  domain.symmetry = planes;
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     Body body;
     body.role = bodies[i].role;
@@ -125,10 +127,14 @@ std::vector<Material> assemble_domain(Domain& domain, const std::vector<BodyMesh
     body.initial_length = *hi - *lo;
     body.nose_length = bodies[i].nose_length;
     body.rigid = bodies[i].rigid;
+    for (int k = 0; k < 3; ++k) body.axis[k] = bodies[i].axis[k];
     domain.bodies.push_back(body);
     domain.parts.push_back(Part{body.first_element, body.last_element, static_cast<int>(i)});
     materials.push_back(bodies[i].material);
-    for (std::size_t n = body.first_node; n < body.last_node; ++n) nd.vz[n] = bodies[i].velocity_z;
+    for (std::size_t n = body.first_node; n < body.last_node; ++n) {
+      nd.vx[n] = bodies[i].velocity_x;
+      nd.vz[n] = bodies[i].velocity_z;
+    }
   }
   initialise_elements(domain, materials);
   for (Body& body : domain.bodies) {
@@ -151,16 +157,16 @@ namespace {
 
 // The volume of the whole body a mesh stands for (× 4 for a quarter model),
 // as the elements will have it.
-double body_mesh_volume(const Mesh& mesh, bool quarter) { return (quarter ? 4.0 : 1.0) * mesh_volume(mesh); }
+double body_mesh_volume(const Mesh& mesh, const SymmetryPlanes& planes) { return planes.factor() * mesh_volume(mesh); }
 
-BodyMesh mesh_body(const v1::Body& body, double h, bool quarter) {
+BodyMesh mesh_body(const v1::Body& body, double h, const SymmetryPlanes& planes) {
   BodyMesh out;
-  out.mesh = mesh_body_shape(body, h, quarter);
+  out.mesh = mesh_body_shape(body, h, planes);
   if (body.has_cylinder()) out.nose_length = nose_profile(body.cylinder()).length();
   out.rigid = body.rigid();
   v1::Material material = body.material();
   out.written_density = material.density();
-  if (body.has_mass()) material.set_density(body.mass() / body_mesh_volume(out.mesh, quarter));
+  if (body.has_mass()) material.set_density(body.mass() / body_mesh_volume(out.mesh, planes));
   out.material = to_material(material);
   return out;
 }
@@ -189,17 +195,35 @@ void record_densities(Model& model, const std::vector<BodyMesh>& bodies) {
   }
 }
 
+// Tilts the projectile (meshed nose down at z = 0) by the obliquity about the
+// y axis through its nose, lifts its lowest point `gap` above the struck face
+// and gives it the impact velocity along its axis.
+void aim_projectile(BodyMesh& projectile, double obliquity, double speed, double gap) {
+  projectile.role = BodyRole::projectile;
+  if (obliquity == 0.0) {
+    projectile.mesh.translate(0.0, 0.0, gap);  // nose just above the struck face
+    projectile.velocity_z = -speed;
+    return;
+  }
+  projectile.mesh.rotate_about_y(obliquity);
+  const double lowest = *std::min_element(projectile.mesh.z.begin(), projectile.mesh.z.end());
+  projectile.mesh.translate(0.0, 0.0, gap - lowest);
+  projectile.axis = {std::sin(obliquity), 0.0, -std::cos(obliquity)};
+  projectile.velocity_x = speed * projectile.axis[0];
+  projectile.velocity_z = speed * projectile.axis[2];
+}
+
 std::unique_ptr<Model> build_rigid_wall(const v1::JobSpec& spec) {
   auto model = std::make_unique<Model>();
   const auto& w = spec.rigid_wall();
   const double h = spec.numerics().element_size();
-  const bool quarter = !spec.numerics().full_model();
-  BodyMesh body = mesh_body(w.body(), h, quarter);
+  const SymmetryPlanes planes = model_symmetry(spec);
+  BodyMesh body = mesh_body(w.body(), h, planes);
   // Just above the wall: a gap of 1% of an element.
   body.mesh.translate(0.0, 0.0, kInitialGapFraction * h);
   body.role = BodyRole::projectile;
   body.velocity_z = -w.impact_velocity();
-  model->materials = assemble_domain(model->domain, {body}, quarter);
+  model->materials = assemble_domain(model->domain, {body}, planes);
   record_densities(*model, {body});
   model->scene = SceneKind::rigid_wall;
   model->wall.enabled = true;
@@ -214,20 +238,19 @@ std::unique_ptr<Model> build_penetration(const v1::JobSpec& spec) {
   auto model = std::make_unique<Model>();
   const auto& p = spec.penetration();
   const double h = spec.numerics().element_size();
-  const bool quarter = !spec.numerics().full_model();
-  BodyMesh projectile = mesh_body(p.projectile(), h, quarter);
-  projectile.mesh.translate(0.0, 0.0, kInitialGapFraction * h);  // nose just above the struck face
-  projectile.role = BodyRole::projectile;
-  projectile.velocity_z = -p.impact_velocity();
+  const SymmetryPlanes planes = model_symmetry(spec);
+  BodyMesh projectile = mesh_body(p.projectile(), h, planes);
+  aim_projectile(projectile, obliquity_radians(spec), p.impact_velocity(), kInitialGapFraction * h);
+  model->impact_direction = projectile.axis;
   BodyMesh target;
-  const TargetAxes axes = penetration_target_axes(p, h, quarter);
+  const TargetAxes axes = penetration_target_axes(p, h, planes);
   target.mesh = make_box_mesh(axes.x, axes.y, axes.z);
   target.written_density = p.target().material().density();
   v1::Material target_material = p.target().material();
-  if (p.target().has_mass()) target_material.set_density(p.target().mass() / body_mesh_volume(target.mesh, quarter));
+  if (p.target().has_mass()) target_material.set_density(p.target().mass() / body_mesh_volume(target.mesh, planes));
   target.material = to_material(target_material);
   target.role = BodyRole::target;
-  model->materials = assemble_domain(model->domain, {projectile, target}, quarter);
+  model->materials = assemble_domain(model->domain, {projectile, target}, planes);
   record_densities(*model, {projectile, target});
   model->scene = SceneKind::penetration;
   model->erosion = p.erosion();
@@ -249,6 +272,10 @@ std::unique_ptr<Model> build_model(const v1::JobSpec& spec) {
   model->field_interval = spec.output().field_interval();
   model->min_step_fraction = spec.numerics().min_step_fraction();
   model->energy_error_limit = spec.numerics().energy_error_limit();
+  const Body& projectile = model->domain.bodies[model->projectile_body];
+  const NodeArrays& nd = model->domain.nodes;
+  model->projectile_start_x.assign(nd.x.begin() + projectile.first_node, nd.x.begin() + projectile.last_node);
+  model->projectile_start_z.assign(nd.z.begin() + projectile.first_node, nd.z.begin() + projectile.last_node);
   return model;
 }
 

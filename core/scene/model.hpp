@@ -2,6 +2,7 @@
 // JobSpec (resolved) -> the solver's model: meshes, parts, initial state,
 // walls, symmetry planes and the run's times. The only place that reads the
 // proto on the solver side.
+#include <array>
 #include <memory>
 
 #include <vector>
@@ -42,6 +43,8 @@ struct Model {
   RigidWall wall;
   v1::ErosionMode erosion = v1::EROSION_OFF;
   double impact_velocity = 0.0;  // m/s
+  // Unit vector of the initial velocity: -z, or tilted toward +x by the obliquity.
+  std::array<double, 3> impact_direction{0.0, 0.0, -1.0};
   double end_time = 0.0, history_interval = 0.0, field_interval = 0.0;  // s
   double min_step_fraction = 1e-3;
   double energy_error_limit = 0.5;
@@ -49,6 +52,9 @@ struct Model {
   int target_body = -1;     // the eroding body of the penetration scene
   double friction = 0.0;
   double target_depth = 0.0;  // m, thickness of the target along z (perforation)
+  // The projectile's node positions in the x-z plane as built, from its
+  // first node: the reference of its pitch.
+  std::vector<double> projectile_start_x, projectile_start_z;
   // Per body: the density its mesh ran with and the density its material
   // was written with (they differ when Body.mass scaled it).
   std::vector<double> density, written_density;
@@ -76,10 +82,13 @@ struct BodyMesh {
   double written_density = 0.0;  // kg/m^3, the spec's, before Body.mass scaled it
   double nose_length = 0.0;      // m, of a curved nose (0: flat or a box)
   bool rigid = false;            // Body.rigid
+  std::array<double, 3> axis{0.0, 0.0, -1.0};  // unit, from its tail to its nose
+  double velocity_x = 0.0;       // m/s, an oblique shot's drift toward +x
 };
 
 // Assembles bodies into the domain: arrays, parts, masses, symmetry planes.
 // Returns the material of each part.
-std::vector<Material> assemble_domain(Domain& domain, const std::vector<BodyMesh>& bodies, bool quarter);
+std::vector<Material> assemble_domain(Domain& domain, const std::vector<BodyMesh>& bodies,
+                                      const SymmetryPlanes& planes);
 
 }  // namespace crater

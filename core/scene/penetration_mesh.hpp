@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "crater/v1/job.pb.h"
+#include "state/symmetry_planes.hpp"
 
 namespace crater {
 
@@ -33,8 +34,10 @@ inline constexpr double kGradingGrowth = 1.15;
 
 double projectile_diameter(const v1::PenetrationScene& scene);
 
-// Target of a box shape (x, y centred on the shot line, top face z = 0).
-// `quarter` keeps x >= 0, y >= 0.
-TargetAxes penetration_target_axes(const v1::PenetrationScene& scene, double element_size, bool quarter);
+// Target of a box shape (x, y centred on the shot line, top face z = 0),
+// the positive side of each of `planes`. An oblique shot's zone reaches
+// further toward +x, where its path drifts.
+TargetAxes penetration_target_axes(const v1::PenetrationScene& scene, double element_size,
+                                   const SymmetryPlanes& planes);
 
 }  // namespace crater

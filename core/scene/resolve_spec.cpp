@@ -137,6 +137,7 @@ void fill_defaults(v1::JobSpec& spec) {
     auto& p = *spec.mutable_penetration();
     if (!p.has_impact_velocity()) p.set_impact_velocity(defaults::kPenetrationVelocity);
     if (!p.has_friction()) p.set_friction(defaults::kPenetrationFriction);
+    if (!p.has_obliquity()) p.set_obliquity(defaults::kPenetrationObliquity);
     if (p.erosion() == v1::EROSION_MODE_UNSPECIFIED) p.set_erosion(v1::EROSION_TO_SPH);
     fill_body_defaults(*p.mutable_projectile(), defaults::kProjectileDiameter,
                        defaults::kProjectileLength, defaults::table2_steel(), "penetration.projectile");
@@ -394,6 +395,7 @@ v1::JobSpec resolve_spec(const v1::JobSpec& input) {
     const auto& p = spec.penetration();
     require_range(p.impact_velocity(), 1.0, 5000.0, "penetration.impact_velocity", "m/s");
     require_range(p.friction(), 0.0, 1.0, "penetration.friction", "");
+    require_range(p.obliquity(), 0.0, defaults::kMaxObliquity, "penetration.obliquity", "degrees");
     validate_erosion(p.erosion(), "penetration.erosion");
     if (p.target().has_cylinder())
       throw SpecError("penetration.target.cylinder", "the target must be a box; allowed: box");

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "scene/body_shape.hpp"
+#include "scene/model_symmetry.hpp"
 #include "scene/penetration_mesh.hpp"
 
 namespace crater {
@@ -34,15 +35,15 @@ CylinderCells cylinder_cells(double diameter, double length, double element_size
 ModelEstimate estimate_model(const v1::JobSpec& spec) {
   ModelEstimate e;
   const double h = spec.numerics().element_size();
-  const bool quarter = !spec.numerics().full_model();
+  const SymmetryPlanes planes = model_symmetry(spec);
   if (spec.has_rigid_wall()) {
-    e.elements = body_element_count(spec.rigid_wall().body(), h, quarter);
+    e.elements = body_element_count(spec.rigid_wall().body(), h, planes);
   } else {
     const auto& p = spec.penetration();
     // The axes are cheap to build even for absurd sizes (a few thousand
     // coordinates); the elements they imply are what gets refused.
-    const TargetAxes axes = penetration_target_axes(p, h, quarter);
-    e.elements = body_element_count(p.projectile(), h, quarter) +
+    const TargetAxes axes = penetration_target_axes(p, h, planes);
+    e.elements = body_element_count(p.projectile(), h, planes) +
                  static_cast<double>(axes.x.size() - 1) * static_cast<double>(axes.y.size() - 1) *
                      static_cast<double>(axes.z.size() - 1);
   }

@@ -63,6 +63,7 @@ struct Body {
   double initial_length = 0.0;        // m, extent along z
   double nose_length = 0.0;           // m, of a curved nose from its tip (0: flat)
   bool rigid = false;                 // moves as one rigid body; its elements do no work
+  double axis[3] = {0.0, 0.0, -1.0};  // unit, from its tail to its nose at the start
 };
 
 enum class HourglassKind { viscous, stiffness, physical };

@@ -7,7 +7,7 @@
 
 namespace crater {
 
-inline constexpr std::array<std::string_view, 32> kHistoryNames = {
+inline constexpr std::array<std::string_view, 35> kHistoryNames = {
     "time",           "dt",                "projectile_velocity", "penetration_depth",
     "target_mass",    "sph_mass",          "lost_mass",           "active_particles",
     "eroded_elements", "kinetic_energy",   "internal_energy",     "hourglass_energy",
@@ -23,7 +23,13 @@ inline constexpr std::array<std::string_view, 32> kHistoryNames = {
     // (compaction), in elements within one projectile diameter of the nose
     // and in the rest.
     "work_hourglass_near", "work_hourglass_far", "work_viscosity_near", "work_viscosity_far",
-    "work_deviatoric_near",   "work_deviatoric_far",   "work_volumetric_near", "work_volumetric_far"};
+    "work_deviatoric_near",   "work_deviatoric_far",   "work_volumetric_near", "work_volumetric_far",
+    // The projectile in the target's frame (an oblique shot's drift and
+    // turn): its centre-of-mass velocity into the target along the normal
+    // (-z) and along the face toward +x, m/s, and its pitch, degrees: its
+    // best-fit rotation about y since the start, positive turning its axis
+    // away from the target normal.
+    "projectile_velocity_normal", "projectile_velocity_tangential", "projectile_pitch"};
 
 inline constexpr std::size_t kHistoryCount = kHistoryNames.size();
 

@@ -16,6 +16,7 @@ enum NodeConstraint : std::uint8_t { kFixX = 1, kFixY = 2, kFixZ = 4 };
 // multiplied by factor().
 struct SymmetryPlanes {
   bool x = false, y = false;
+  static SymmetryPlanes quarter() { return {true, true}; }
   double factor() const { return (x ? 2.0 : 1.0) * (y ? 2.0 : 1.0); }
   std::uint8_t constraint_bits() const {
     return static_cast<std::uint8_t>((x ? kFixX : 0) | (y ? kFixY : 0));

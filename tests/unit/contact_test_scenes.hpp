@@ -46,7 +46,7 @@ struct TwoBlockScene {
       : projectile_box(projectile), target_box(target) {
     BodyMesh p{projectile.mesh(), elastic_steel(), BodyRole::projectile, velocity_z};
     BodyMesh t{target.mesh(), elastic_steel(), BodyRole::target, 0.0};
-    std::vector<Material> materials = assemble_domain(domain, {p, t}, false);
+    std::vector<Material> materials = assemble_domain(domain, {p, t}, SymmetryPlanes{});
     solver = std::make_unique<Solver>(domain);
     auto owned = std::make_unique<PenetrationContact>(domain, 0, 1, friction);
     contact = owned.get();

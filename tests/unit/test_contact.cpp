@@ -121,7 +121,7 @@ std::vector<std::size_t> drive_into_thin_layer(double start_depth, int calls) {
   assemble_domain(domain,
                   {BodyMesh{projectile, testing::elastic_steel(), BodyRole::projectile, -step / dt},
                    BodyMesh{target, testing::elastic_steel(), BodyRole::target, 0.0}},
-                  false);
+                  SymmetryPlanes{});
   PenetrationContact contact(domain, 0, 1, 0.0);
   State state = testing::fixed_step_state(domain, dt);
   const Body& body = domain.bodies[0];
@@ -300,7 +300,7 @@ SymmetryRun symmetric_drop(bool quarter) {
       assemble_domain(domain,
                       {BodyMesh{projectile.mesh(), testing::elastic_steel(), BodyRole::projectile, -30.0},
                        BodyMesh{target.mesh(), testing::elastic_steel(), BodyRole::target, 0.0}},
-                      quarter);
+                      quarter ? SymmetryPlanes::quarter() : SymmetryPlanes{});
   Solver solver(domain);
   auto owned = std::make_unique<PenetrationContact>(domain, 0, 1, 0.3);
   PenetrationContact* contact = owned.get();

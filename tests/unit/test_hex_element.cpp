@@ -83,7 +83,7 @@ Domain single_element_domain(const HexCoordinates& c, const Material& material) 
   body.mesh.add_element({0, 1, 2, 3, 4, 5, 6, 7});
   body.material = material;
   Domain d;
-  assemble_domain(d, {body}, false);
+  assemble_domain(d, {body}, SymmetryPlanes{});
   return d;
 }
 

@@ -101,7 +101,7 @@ Quality scaled_jacobians(const Mesh& mesh) {
 TEST(NoseMesh, VolumeOfEveryNoseWithinHalfAPercentAtTheDefaultMesh) {
   for (const Shape& shape : shapes()) {
     const v1::Body body = projectile(shape);
-    const Mesh quarter = mesh_body_shape(body, kDefaultElement, true);
+    const Mesh quarter = mesh_body_shape(body, kDefaultElement, SymmetryPlanes::quarter());
     const double exact = analytic_volume(shape);
     // 0.5%: the bound; a faceted nose without the κℓ²/12 offset and
     // the area-preserving rings misses by 1-3% at this mesh.
@@ -118,8 +118,8 @@ TEST(NoseMesh, VolumeConvergesUnderRefinement) {
   for (const Shape& shape : shapes()) {
     const v1::Body body = projectile(shape);
     const double exact = analytic_volume(shape);
-    const double coarse = std::abs(4.0 * mesh_volume(mesh_body_shape(body, 1.5e-3, true)) / exact - 1.0);
-    const double fine = std::abs(4.0 * mesh_volume(mesh_body_shape(body, 3.75e-4, true)) / exact - 1.0);
+    const double coarse = std::abs(4.0 * mesh_volume(mesh_body_shape(body, 1.5e-3, SymmetryPlanes::quarter())) / exact - 1.0);
+    const double fine = std::abs(4.0 * mesh_volume(mesh_body_shape(body, 3.75e-4, SymmetryPlanes::quarter())) / exact - 1.0);
     EXPECT_LT(fine, 2e-3) << shape.name << " coarse " << coarse;
   }
 }
@@ -128,7 +128,7 @@ TEST(NoseMesh, NoElementIsInvertedOrFlattened) {
   for (const Shape& shape : shapes()) {
     const v1::Body body = projectile(shape);
     for (double h : {1.5e-3, kDefaultElement, 3.75e-4}) {
-      const Quality q = scaled_jacobians(mesh_body_shape(body, h, true));
+      const Quality q = scaled_jacobians(mesh_body_shape(body, h, SymmetryPlanes::quarter()));
       // 0.1: no corner closes below ~6° of a right angle's Jacobian; a
       // cylinder extruded onto a tangent nose (two faces of one element on
       // the smooth surface) reaches 0 at its shoulder. The elements at a
@@ -140,14 +140,35 @@ TEST(NoseMesh, NoElementIsInvertedOrFlattened) {
   }
 }
 
+TEST(NoseMesh, HalfModelIsTwoQuartersOnThePositiveSideOfYZero) {
+  // The oblique shot's half model: the whole body's y > 0 half, so exactly
+  // two quarters' elements and volume, every node at y >= 0, and the nodes
+  // the generators put at y ~ 1e-16 exactly on the plane.
+  const SymmetryPlanes half{false, true};
+  for (const Shape& shape : shapes()) {
+    const v1::Body body = projectile(shape);
+    const Mesh quarter = mesh_body_shape(body, kDefaultElement, SymmetryPlanes::quarter());
+    const Mesh mesh = mesh_body_shape(body, kDefaultElement, half);
+    EXPECT_EQ(mesh.element_count(), 2 * quarter.element_count()) << shape.name;
+    EXPECT_EQ(static_cast<double>(mesh.element_count()), body_element_count(body, kDefaultElement, half));
+    EXPECT_NEAR(mesh_volume(mesh), 2.0 * mesh_volume(quarter), 1e-12 * mesh_volume(mesh)) << shape.name;
+    std::size_t on_plane = 0;
+    for (std::size_t n = 0; n < mesh.node_count(); ++n) {
+      EXPECT_GE(mesh.y[n], 0.0) << shape.name;
+      on_plane += mesh.y[n] == 0.0 ? 1 : 0;
+    }
+    EXPECT_GT(on_plane, 0u) << shape.name;
+  }
+}
+
 TEST(NoseMesh, FullModelIsFourQuartersAndItsOnlyOpenFacesAreTheSurface) {
   for (const Shape& shape : shapes()) {
     const v1::Body body = projectile(shape);
-    const Mesh quarter = mesh_body_shape(body, kDefaultElement, true);
-    const Mesh full = mesh_body_shape(body, kDefaultElement, false);
+    const Mesh quarter = mesh_body_shape(body, kDefaultElement, SymmetryPlanes::quarter());
+    const Mesh full = mesh_body_shape(body, kDefaultElement, SymmetryPlanes{});
     EXPECT_EQ(full.element_count(), 4 * quarter.element_count()) << shape.name;
     EXPECT_NEAR(mesh_volume(full), 4.0 * mesh_volume(quarter), 1e-12 * mesh_volume(full)) << shape.name;
-    EXPECT_EQ(static_cast<double>(quarter.element_count()), body_element_count(body, kDefaultElement, true));
+    EXPECT_EQ(static_cast<double>(quarter.element_count()), body_element_count(body, kDefaultElement, SymmetryPlanes::quarter()));
     // A face that belongs to one element only is on the outside: the tail
     // plane, or the nose and shank within the surface's offsets (a few % of
     // R). A node the blocks failed to share would open faces inside.

@@ -41,9 +41,9 @@ struct NoseScene {
   explicit NoseScene(const char* spec) {
     const v1::Body body = resolve_spec(parse_spec_json(spec)).penetration().projectile();
     radius = 0.5 * body.cylinder().diameter();
-    BodyMesh projectile{mesh_body_shape(body, kElement, true), ElasticMaterial{7850.0, 2.0e11, 0.3},
+    BodyMesh projectile{mesh_body_shape(body, kElement, SymmetryPlanes::quarter()), ElasticMaterial{7850.0, 2.0e11, 0.3},
                         BodyRole::projectile, 0.0};
-    assemble_domain(domain, {projectile}, true);
+    assemble_domain(domain, {projectile}, SymmetryPlanes::quarter());
     const NodeArrays& nd = domain.nodes;
     tip_z = *std::min_element(nd.z.begin(), nd.z.end());
     top_z = *std::max_element(nd.z.begin(), nd.z.end());

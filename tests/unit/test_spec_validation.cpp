@@ -18,6 +18,9 @@ const BadSpec kBadSpecs[] = {
     {R"({"rigidWall": {"impactVelocity": "NaN"}})", "rigid_wall.impact_velocity"},
     {R"({"rigidWall": {"impactVelocity": "Infinity"}})", "rigid_wall.impact_velocity"},
     {R"({"rigidWall": {"friction": 3}})", "rigid_wall.friction"},
+    {R"({"penetration": {"obliquity": 81}})", "penetration.obliquity"},
+    {R"({"penetration": {"obliquity": -5}})", "penetration.obliquity"},
+    {R"({"penetration": {"obliquity": "NaN"}})", "penetration.obliquity"},
     {R"({"rigidWall": {"friction": -0.1}})", "rigid_wall.friction"},
     {R"({"rigidWall": {"erosion": 17}})", "rigid_wall.erosion"},
     {R"({"rigidWall": {"body": {"cylinder": {"diameter": 0, "length": 0.1}}}})", "rigid_wall.body.cylinder.diameter"},
@@ -101,6 +104,8 @@ TEST(SpecValidation, DefaultsAreFilledAndEchoed) {
   const v1::JobSpec spec = resolve_spec(parse_spec_json(R"({"penetration": {}})"));
   EXPECT_DOUBLE_EQ(spec.penetration().impact_velocity(), 500.0);
   EXPECT_DOUBLE_EQ(spec.penetration().friction(), 0.2);
+  EXPECT_TRUE(spec.penetration().has_obliquity());  // echoed: normal incidence
+  EXPECT_DOUBLE_EQ(spec.penetration().obliquity(), 0.0);
   EXPECT_EQ(spec.penetration().erosion(), v1::EROSION_TO_SPH);
   EXPECT_DOUBLE_EQ(spec.penetration().projectile().cylinder().diameter(), 5.385e-3);
   EXPECT_DOUBLE_EQ(spec.penetration().target().box().size_x(), 0.1);

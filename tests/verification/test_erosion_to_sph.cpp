@@ -58,7 +58,7 @@ struct Block {
     BodyMesh body;
     body.mesh = make_box_mesh(uniform_axis(0, 4e-3, 4), uniform_axis(0, 4e-3, 4), uniform_axis(-4e-3, 0, 4));
     body.material = to_material(resolve_spec(parse_spec_json(R"({"rigidWall": {}})")).rigid_wall().body().material());
-    std::vector<Material> materials = assemble_domain(domain, {body}, false);
+    std::vector<Material> materials = assemble_domain(domain, {body}, SymmetryPlanes{});
     solver = std::make_unique<Solver>(domain);
     auto s = std::make_shared<SphCoupling>(domain, 0, materials[0], RigidWall{});
     sph = s.get();

@@ -37,7 +37,7 @@ TEST(J2Element, UniaxialLoadUnloadReverseFollowsBilinearCurve) {
   body.mesh = make_box_mesh(uniform_axis(0, side, 1), uniform_axis(0, side, 1), uniform_axis(0, side, 1));
   body.material = BilinearPlasticMaterial{7850.0, e, nu, yield, tangent};
   Domain domain;
-  std::vector<Material> materials = assemble_domain(domain, {body}, false);
+  std::vector<Material> materials = assemble_domain(domain, {body}, SymmetryPlanes{});
   auto& n = domain.nodes;
   std::vector<int> top;
   for (std::size_t i = 0; i < n.size(); ++i) {

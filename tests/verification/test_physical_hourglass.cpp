@@ -35,7 +35,7 @@ double cantilever_period(HourglassKind form, double coefficient) {
   body.mesh = make_box_mesh(uniform_axis(0, kLength, 10), uniform_axis(0, kDepth, 1), uniform_axis(0, kDepth, 1));
   body.material = ElasticMaterial{kDensity, kYoung, kPoisson};
   Domain domain;
-  std::vector<Material> materials = assemble_domain(domain, {body}, false);
+  std::vector<Material> materials = assemble_domain(domain, {body}, SymmetryPlanes{});
   domain.controls.hourglass = form;
   domain.controls.hourglass_coefficient = coefficient;
   // A beam one element deep has free corner nodes with an eighth of an
@@ -117,7 +117,7 @@ TEST(PhysicalHourglass, UndampedHourglassRingingDoesNotDriftTheEnergyBalance) {
   body.mesh = make_box_mesh(uniform_axis(0, side, 1), uniform_axis(0, side, 1), uniform_axis(0, side, 1));
   body.material = ElasticMaterial{kDensity, kYoung, kPoisson};
   Domain domain;
-  std::vector<Material> materials = assemble_domain(domain, {body}, false);
+  std::vector<Material> materials = assemble_domain(domain, {body}, SymmetryPlanes{});
   domain.controls.hourglass = HourglassKind::physical;
   domain.controls.hourglass_coefficient = 1.0;
   // A lone element (every node a free corner) needs Δt ≤ (2/√12) ℓ/c, the
