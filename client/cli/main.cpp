@@ -48,13 +48,15 @@ int main(int argc, char** argv) {
 
   SubmitOptions submit_options;
   auto& overrides = submit_options.overrides;
-  double velocity = 0, friction = 0, element_size = 0, end_time = 0, history_interval = 0;
+  double velocity = 0, friction = 0, obliquity = 0, element_size = 0, end_time = 0, history_interval = 0;
   std::vector<std::string> labels;
   auto* submit = app.add_subcommand("submit", "queue a job on craterd; prints its id");
   submit->add_option("--spec", submit_options.spec_path, "job spec, proto3 JSON (- = stdin)");
   submit->add_option("--scene", overrides.scene, "penetration or rigid-wall (default: the spec's)");
   auto* velocity_option = submit->add_option("--velocity", velocity, "impact velocity [m/s]");
   auto* friction_option = submit->add_option("--friction", friction, "Coulomb friction coefficient");
+  auto* obliquity_option =
+      submit->add_option("--obliquity", obliquity, "degrees from the target normal (penetration)");
   submit->add_option("--erosion", overrides.erosion, "off, delete or sph");
   auto* size_option = submit->add_option("--element-size", element_size, "impact-zone element size [m]");
   auto* end_option = submit->add_option("--end-time", end_time, "simulated end time [s]");
@@ -136,6 +138,7 @@ int main(int argc, char** argv) {
     if (submit->parsed()) {
       if (*velocity_option) overrides.velocity = velocity;
       if (*friction_option) overrides.friction = friction;
+      if (*obliquity_option) overrides.obliquity = obliquity;
       if (*size_option) overrides.element_size = element_size;
       if (*end_option) overrides.end_time = end_time;
       if (*interval_option) overrides.history_interval = history_interval;

@@ -53,7 +53,10 @@ void apply_overrides(const SpecOverrides& overrides, v1::JobSpec& spec) {
     throw SpecError("scene", "'" + overrides.scene + "'; allowed: penetration, rigid-wall");
   }
   const bool rigid_wall = spec.has_rigid_wall();
-  const bool scene_flags = overrides.velocity || overrides.friction || !overrides.erosion.empty();
+  const bool scene_flags =
+      overrides.velocity || overrides.friction || overrides.obliquity || !overrides.erosion.empty();
+  if (rigid_wall && overrides.obliquity)
+    throw SpecError("rigid_wall.obliquity", "no such field; --obliquity applies to the penetration scene only");
   if (!rigid_wall && (scene_flags || !spec.has_penetration())) spec.mutable_penetration();
   const std::string scene = rigid_wall ? "rigid_wall" : "penetration";
 
@@ -65,6 +68,7 @@ void apply_overrides(const SpecOverrides& overrides, v1::JobSpec& spec) {
     if (rigid_wall) spec.mutable_rigid_wall()->set_friction(*overrides.friction);
     else spec.mutable_penetration()->set_friction(*overrides.friction);
   }
+  if (overrides.obliquity) spec.mutable_penetration()->set_obliquity(*overrides.obliquity);
   if (!overrides.erosion.empty()) {
     v1::ErosionMode mode;
     if (overrides.erosion == "off") mode = v1::EROSION_OFF;

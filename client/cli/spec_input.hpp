@@ -19,6 +19,7 @@ struct SpecOverrides {
   std::string scene;                 // "penetration" or "rigid-wall"; empty = the spec's
   std::optional<double> velocity;    // m/s
   std::optional<double> friction;
+  std::optional<double> obliquity;   // degrees from the target normal (penetration only)
   std::string erosion;               // off | delete | sph
   std::optional<double> element_size;  // m
   std::optional<double> end_time;      // s

@@ -128,6 +128,10 @@ def test_remote_verbs_against_a_daemon(daemon, tmp_path):
     assert refused.returncode == 2 and "rigid_wall.impact_velocity" in refused.stderr
     refused = crater("submit", "--spec", spec, "--erosion", "sideways", env=env)
     assert refused.returncode == 2 and "rigid_wall.erosion" in refused.stderr
+    refused = crater("--server", daemon.address, "submit", "--obliquity", "85")
+    assert refused.returncode == 2 and "penetration.obliquity" in refused.stderr and "80" in refused.stderr
+    refused = crater("submit", "--spec", spec, "--obliquity", "20", env=env)  # the wall scene has none
+    assert refused.returncode == 2 and "rigid_wall.obliquity" in refused.stderr
     missing = crater("status", "nope", env=env)
     assert missing.returncode == 5 and "NOT_FOUND" in missing.stderr
 
