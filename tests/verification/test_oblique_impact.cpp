@@ -123,9 +123,34 @@ TEST(ObliqueImpact, HalfAndFullModelsAgreeAndKeepTheEnergyBalance) {
   EXPECT_NEAR(half.pitch, full.pitch, 0.02 * full.depth / half_length / kDegree);
   EXPECT_LT(half.worst_energy, 0.02);
   EXPECT_LT(full.worst_energy, 0.02);
+  // The residual speed (the 2%): 78.0 against 76.8 m/s at 30 us.
+  const double half_speed = std::hypot(half.normal, half.tangential), full_speed = std::hypot(full.normal, full.tangential);
+  EXPECT_NEAR(half_speed, full_speed, 0.02 * full_speed);
   // The face resists the drift as well as the descent: the tangential
   // speed falls from its start, V sin 30° = 250 m/s.
   EXPECT_LT(half.tangential, 250.0);
+}
+
+TEST(ObliqueImpact, HalfModelAtVanishingObliquityIsTheQuarterModel) {
+  // 1e-4° (the axis 1.7e-6 rad off the normal) takes the half-model path,
+  // mesh and all, at what is normal incidence: its depth must be the
+  // quarter model's within the 1% that the full model is held to too
+  // (PenetrationSymmetry), the mirror treatment of the x = 0 plane being
+  // the one difference.
+  ModelRunner half(oblique_shot(1e-4, false)), quarter(oblique_shot(0.0, false));
+  ASSERT_FALSE(half.model->domain.symmetry.x);
+  ASSERT_TRUE(quarter.model->domain.symmetry.x);
+  half.run_until(3e-5);
+  quarter.run_until(3e-5);
+  const double a = half.value(half.sample(), "penetration_depth"), b = quarter.value(quarter.sample(), "penetration_depth");
+  std::printf("500 m/s, 30 us: half model at 1e-4 deg %.4f mm, quarter model %.4f mm\n", a * 1e3, b * 1e3);
+  ASSERT_GT(b, 1e-3);
+  EXPECT_NEAR(a, b, 0.01 * b);
+  // No turn without a tilt, beyond what the solver itself breaks: the full
+  // model at exactly 0° turns by -0.12° in these 30 us (some order of the
+  // algorithm is not mirror-symmetric in x; the quarter model's plane
+  // forbids it), the half model here by 0.11°, against -12° at 30°.
+  EXPECT_LT(std::abs(half.value(half.sample(), "projectile_pitch")), 0.25);
 }
 
 }  // namespace
