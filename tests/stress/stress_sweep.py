@@ -19,8 +19,8 @@ each such scene's cause is listed in tests/stress/README.md.
     stress_sweep.py --count 20 --seed 12                      # make test
 
 Exit status 0 when every scene passed, 1 otherwise. Half the penetration
-shots get a curved nose (hemisphere, ogive, cone); obliquity is not in the
-spec yet (issue 10).
+shots get a curved nose (hemisphere, ogive, cone), and half of them an
+obliquity of 0-80 degrees (a half model).
 """
 from __future__ import annotations
 
@@ -85,7 +85,12 @@ def projectile(rng: random.Random) -> dict:
     return {"projectile": {"cylinder": {"length": math.ceil(length * 1e6) / 1e6, "nose": nose}}}
 
 
-def penetration_scene(rng: random.Random, nose_rng: random.Random) -> dict:
+def obliquity(rng: random.Random) -> dict:
+    """Half the shots tilted by 0-80 degrees from the target normal (a half model), the rest normal."""
+    return {"obliquity": round(rng.uniform(0.0, 80.0), 2)} if rng.random() < 0.5 else {}
+
+
+def penetration_scene(rng: random.Random, nose_rng: random.Random, tilt_rng: random.Random) -> dict:
     element_size = rng.choice((0.0015, 0.002, 0.0025))  # at most half the projectile radius
     side = rng.uniform(0.03, 0.05)
     thin = rng.random() < 0.25
@@ -96,7 +101,7 @@ def penetration_scene(rng: random.Random, nose_rng: random.Random) -> dict:
                         "erosion": rng.choice(EROSION_MODES),
                         "target": {"box": {"sizeX": round(side, 4), "sizeY": round(side, 4),
                                            "sizeZ": round(thickness, 5)}},
-                        **projectile(nose_rng)},
+                        **projectile(nose_rng), **obliquity(tilt_rng)},
         "numerics": numerics(rng, element_size, rng.choice((2e-5, 3e-5))),
     }
 
@@ -128,10 +133,11 @@ def generate(seed: int, count: int) -> list[tuple[str, dict, int]]:
     rng = random.Random(seed)
     scenes = []
     for index in range(count):
-        # The nose comes from a stream of its own, so the other draws of every
-        # scene are those they were before noses existed.
+        # The nose and the tilt come from streams of their own, so the other
+        # draws of every scene are those they were before either existed.
         nose_rng = random.Random(f"{seed}-{index}-nose")
-        spec = penetration_scene(rng, nose_rng) if rng.random() < 0.7 else rigid_wall_scene(rng)
+        tilt_rng = random.Random(f"{seed}-{index}-obliquity")
+        spec = penetration_scene(rng, nose_rng, tilt_rng) if rng.random() < 0.7 else rigid_wall_scene(rng)
         name = f"s{seed}-{index:03d}"
         spec["name"] = name
         scenes.append((name, spec, rng.choice((1, 2))))
@@ -225,6 +231,8 @@ def describe(spec: dict) -> str:
         nose = scene.get("projectile", {}).get("cylinder", {}).get("nose", {})
         for shape, value in nose.items():
             parts.append(shape + "".join(f" {v}" for v in value.values()))
+        if "obliquity" in scene:
+            parts.append(f"obliquity {scene['obliquity']:.1f} deg")
     else:
         body = scene["body"]
         parts.append(("cylinder" if "cylinder" in body else "box") + " " +
