@@ -27,6 +27,8 @@ not_core='^integration\.|^layering\.|^stress\.|^paper\.|^paraview\.|^verificatio
 # under ASan on 2 cores; 7.5 min for the whole core suite at -j2).
 slow='^(Velocities/PenetrationRange|PenetrationCrushedLayer|PenetrationSymmetry|TaylorBar)\.'
 slow+='|^PenetrationErosion\.OffNeverLosesMass$|^Checkpoint\.PenetrationWithActiveParticlesAndContactPairsContinuesBitwise$'
+slow+='|^ObliqueImpact\.(HalfAndFullModelsAgreeAndKeepTheEnergyBalance|HalfModelAtVanishingObliquityIsTheQuarterModel)$'
+slow+='|^Checkpoint\.ObliqueShotInAHalfModelContinuesBitwise$'
 # The server tests: the real daemon and CLI driven by the integration tests
 # (not the throughput comparison, which is about speed, nor the container
 # test). The fast subset leaves out test_restart, whose jobs are killed and

@@ -170,6 +170,22 @@ class SuspendAt final : public RunObserver {
 // Simulation writes the same result file as one never interrupted: the same
 // history and the same field snapshots, those taken before the checkpoint
 // included, bit for bit.
+TEST(Checkpoint, ObliqueShotInAHalfModelContinuesBitwise) {
+  // A 40° shot into SPH: the half model's mirror, the tilted projectile and
+  // its pitch reference (rebuilt from the spec, not stored) must resume as
+  // the uninterrupted run continues.
+  const std::string shot =
+      R"({"penetration": {"impactVelocity": 800, "obliquity": 40, "erosion": "EROSION_TO_SPH", "target": {"box":)"
+      R"( {"sizeX": 0.05, "sizeY": 0.05, "sizeZ": 0.05}}}, "numerics": {"elementSize": 0.0015}})";
+  check_restart(
+      shot,
+      [](const Simulation& s) {
+        if (s.cycle() % 10 != 0) return false;
+        return s.sample()[history_index("active_particles")] > 0 && s.cycle() >= 150;
+      },
+      200);
+}
+
 TEST(Checkpoint, SuspendedRunResumesToTheSameResultFile) {
   const std::string taylor =
       R"({"rigidWall": {"impactVelocity": 227, "body": {"cylinder": {"diameter": 0.0064, "length": 0.0324},)"
