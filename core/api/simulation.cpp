@@ -1,5 +1,7 @@
 #include "api/simulation.hpp"
 
+#include <algorithm>
+
 #include <omp.h>
 
 #include <atomic>
@@ -158,6 +160,11 @@ ResultSummary Simulation::Impl::summary(double wall_time) const {
                {"eroded_by_damage", model->domain.symmetry.factor() * static_cast<double>(model->domain.erosion.eroded_by_damage)},
                {"eroded_by_distortion",
                 model->domain.symmetry.factor() * static_cast<double>(model->domain.erosion.eroded_by_distortion)},
+               // Selectively reduced elements that fell back to one point (0 for the one-point element).
+               {"one_point_fallbacks",
+                model->domain.symmetry.factor() *
+                    static_cast<double>(std::count(model->domain.elements.points.one_point.begin(),
+                                                   model->domain.elements.points.one_point.end(), 1))},
                {"time_elements", time_elements},
                {"time_contact", phase("contact")},
                {"time_sph_neighbours", phase("sph_neighbours")},
@@ -268,7 +275,7 @@ bool Simulation::Impl::advance() {
 namespace {
 // The version of the layout every package's persist() writes: raised with
 // any change to it, so an older checkpoint is refused by name.
-constexpr char kCheckpointMagic[] = "crater-checkpoint-4";  // 4: 35 history names
+constexpr char kCheckpointMagic[] = "crater-checkpoint-5";  // 5: Gauss-point state
 }
 
 void Simulation::Impl::persist(Archive& a) {

@@ -37,6 +37,9 @@ void ElementForces::pass(Domain& domain, double dt) {
 void ElementForces::initialize(State& state) {
   domain_ = &state.domain;
   scratch_.resize(state.domain.elements.size());
+  // Only the selectively reduced element keeps state at its Gauss points.
+  if (state.domain.controls.formulation == ElementFormulation::selective_reduced)
+    state.domain.elements.points.resize(state.domain.elements.size());
   pass(state.domain, 0.0);  // zero strain: only the stable step
   // A rigid body's elements never deform and get no stress update, but the
   // step they allow at the start still bounds the run (stable_dt).

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "fem/element_kernels.hpp"
+#include "fem/element_pass.hpp"
 #include "materials/material.hpp"
 #include "state/package.hpp"
 

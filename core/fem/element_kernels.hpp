@@ -11,7 +11,8 @@
 //   calc_hourglass_for_elems<Form>   Flanagan–Belytschko control, one loop per form
 //                                    (ViscousHourglass, StiffnessHourglass)
 // What one kernel hands the next per element lives in ElementScratch,
-// allocated once.
+// allocated once. The pass that strings them together, and swaps in the
+// selectively reduced element's kernels, is fem/element_pass.hpp.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -116,6 +117,19 @@ inline void gather_velocities(const NodeArrays& nd, const int* conn, double* vx,
   }
 }
 
+// An element's corners now (x_{n+1}), at the mid-step (x_{n+1} − ½Δt v) and
+// their velocities v_{n+1/2}.
+inline void gather_step_geometry(const NodeArrays& nd, const int* conn, double dt, HexCoordinates& now,
+                                 HexCoordinates& mid, double* vx, double* vy, double* vz) {
+  gather_coordinates(nd, conn, now);
+  gather_velocities(nd, conn, vx, vy, vz);
+  for (int i = 0; i < 8; ++i) {
+    mid.x[i] = now.x[i] - 0.5 * dt * vx[i];
+    mid.y[i] = now.y[i] - 0.5 * dt * vy[i];
+    mid.z[i] = now.z[i] - 0.5 * dt * vz[i];
+  }
+}
+
 // The hourglass shape vectors γ_a = h_a − (h_a·x) b/V of the current geometry.
 inline void hourglass_shapes(const HexCoordinates& now, const HexGradient& grad, double volume,
                              double (&gamma)[4][8]) {
@@ -200,16 +214,9 @@ inline long calc_kinematics_for_elems(Domain& domain, const Part& part, double d
   for (long e = first; e < last; ++e) {
     s.sound[e] = 0;
     if (!el.alive[e]) continue;
-    const int* conn = &el.connectivity[8 * e];
     HexCoordinates now, mid;
     double vx[8], vy[8], vz[8];
-    gather_coordinates(nd, conn, now);
-    gather_velocities(nd, conn, vx, vy, vz);
-    for (int i = 0; i < 8; ++i) {
-      mid.x[i] = now.x[i] - 0.5 * dt * vx[i];
-      mid.y[i] = now.y[i] - 0.5 * dt * vy[i];
-      mid.z[i] = now.z[i] - 0.5 * dt * vz[i];
-    }
+    gather_step_geometry(nd, &el.connectivity[8 * e], dt, now, mid, vx, vy, vz);
     HexGradient grad_mid, grad;
     hex_volume_gradient(mid, grad_mid);
     hex_volume_gradient(now, grad);
@@ -234,7 +241,37 @@ inline long calc_kinematics_for_elems(Domain& domain, const Part& part, double d
 }
 
 // σ_{n+1} from σ_n rotated over the step and the material's update with
-// D Δt, at the current density; the mid-step stress power for the energy.
+// D Δt at the element's centre, at the current density; the mid-step stress
+// power for the energy.
+template <class MaterialModel>
+inline void update_element_at_centre(ElementArrays& el, ElementScratch& s, long e, const MaterialModel& material,
+                                     double dt) {
+  const double d[6] = {s.strain_rate[0][e], s.strain_rate[1][e], s.strain_rate[2][e],
+                       s.strain_rate[3][e], s.strain_rate[4][e], s.strain_rate[5][e]};
+  const double w[3] = {s.spin[0][e], s.spin[1][e], s.spin[2][e]};
+  PointState state;
+  double old_stress[6];
+  for (int c = 0; c < 6; ++c) old_stress[c] = state.stress[c] = el.stress[c][e];
+  rotate_stress(state.stress, w, dt);
+  load_history(el, static_cast<std::size_t>(e), state);
+  PointKinematics point;
+  for (int c = 0; c < 6; ++c) point.strain_increment[c] = d[c] * dt;
+  point.dt = dt;
+  point.density = el.mass[e] / el.volume[e];
+  PointResponse response;
+  material.update(state, point, response);
+  store_point(el, static_cast<std::size_t>(e), state, response);
+  el.density[e] = point.density;
+  s.stress_power[e] = 0.5 * (stress_power_density(old_stress, d) + stress_power_density(state.stress, d));
+  // The resistance budget's split of that work (booked, never read back):
+  // the mean stress on the volume change, the deviator on the rest.
+  const double mean_stress = (old_stress[0] + old_stress[1] + old_stress[2] + state.stress[0] + state.stress[1] +
+                              state.stress[2]) / 6.0;
+  const double volumetric_power = mean_stress * (d[0] + d[1] + d[2]);
+  el.volumetric_work[e] += dt * s.volume_mid[e] * volumetric_power;
+  el.deviatoric_work[e] += dt * s.volume_mid[e] * (s.stress_power[e] - volumetric_power);
+}
+
 template <class MaterialModel>
 void calc_material_update_for_elems(Domain& domain, const Part& part, const MaterialModel& material, double dt,
                                     ElementScratch& s) {
@@ -242,31 +279,7 @@ void calc_material_update_for_elems(Domain& domain, const Part& part, const Mate
   const long first = static_cast<long>(part.first_element), last = static_cast<long>(part.last_element);
 #pragma omp parallel for schedule(static) if (last - first > kParallelThreshold)
   for (long e = first; e < last; ++e) {
-    if (!s.sound[e]) continue;
-    const double d[6] = {s.strain_rate[0][e], s.strain_rate[1][e], s.strain_rate[2][e],
-                         s.strain_rate[3][e], s.strain_rate[4][e], s.strain_rate[5][e]};
-    const double w[3] = {s.spin[0][e], s.spin[1][e], s.spin[2][e]};
-    PointState state;
-    double old_stress[6];
-    for (int c = 0; c < 6; ++c) old_stress[c] = state.stress[c] = el.stress[c][e];
-    rotate_stress(state.stress, w, dt);
-    load_history(el, static_cast<std::size_t>(e), state);
-    PointKinematics point;
-    for (int c = 0; c < 6; ++c) point.strain_increment[c] = d[c] * dt;
-    point.dt = dt;
-    point.density = el.mass[e] / el.volume[e];
-    PointResponse response;
-    material.update(state, point, response);
-    store_point(el, static_cast<std::size_t>(e), state, response);
-    el.density[e] = point.density;
-    s.stress_power[e] = 0.5 * (stress_power_density(old_stress, d) + stress_power_density(state.stress, d));
-    // The resistance budget's split of that work (booked, never read back):
-    // the mean stress on the volume change, the deviator on the rest.
-    const double mean_stress = (old_stress[0] + old_stress[1] + old_stress[2] + state.stress[0] + state.stress[1] +
-                                state.stress[2]) / 6.0;
-    const double volumetric_power = mean_stress * (d[0] + d[1] + d[2]);
-    el.volumetric_work[e] += dt * s.volume_mid[e] * volumetric_power;
-    el.deviatoric_work[e] += dt * s.volume_mid[e] * (s.stress_power[e] - volumetric_power);
+    if (s.sound[e]) update_element_at_centre(el, s, e, material, dt);
   }
 }
 
@@ -312,21 +325,24 @@ inline double calc_stable_dt_for_elems(Domain& domain, const Part& part, const E
 }
 
 // Corner forces f_I = −(σ − q 1)·B_I at the current geometry.
+inline void centre_stress_force(ElementArrays& el, const ElementScratch& s, long e) {
+  const HexGradient& grad = s.gradient[e];
+  const double q = s.q[e];
+  const double sxx = el.stress[0][e] - q, syy = el.stress[1][e] - q, szz = el.stress[2][e] - q;
+  const double sxy = el.stress[3][e], syz = el.stress[4][e], szx = el.stress[5][e];
+  for (int i = 0; i < 8; ++i) {
+    el.corner_fx[8 * e + i] = -(sxx * grad.bx[i] + sxy * grad.by[i] + szx * grad.bz[i]);
+    el.corner_fy[8 * e + i] = -(sxy * grad.bx[i] + syy * grad.by[i] + syz * grad.bz[i]);
+    el.corner_fz[8 * e + i] = -(szx * grad.bx[i] + syz * grad.by[i] + szz * grad.bz[i]);
+  }
+}
+
 inline void calc_stress_force_for_elems(Domain& domain, const Part& part, const ElementScratch& s) {
   ElementArrays& el = domain.elements;
   const long first = static_cast<long>(part.first_element), last = static_cast<long>(part.last_element);
 #pragma omp parallel for schedule(static) if (last - first > kParallelThreshold)
   for (long e = first; e < last; ++e) {
-    if (!s.sound[e]) continue;
-    const HexGradient& grad = s.gradient[e];
-    const double q = s.q[e];
-    const double sxx = el.stress[0][e] - q, syy = el.stress[1][e] - q, szz = el.stress[2][e] - q;
-    const double sxy = el.stress[3][e], syz = el.stress[4][e], szx = el.stress[5][e];
-    for (int i = 0; i < 8; ++i) {
-      el.corner_fx[8 * e + i] = -(sxx * grad.bx[i] + sxy * grad.by[i] + szx * grad.bz[i]);
-      el.corner_fy[8 * e + i] = -(sxy * grad.bx[i] + syy * grad.by[i] + syz * grad.bz[i]);
-      el.corner_fz[8 * e + i] = -(szx * grad.bx[i] + syz * grad.by[i] + szz * grad.bz[i]);
-    }
+    if (s.sound[e]) centre_stress_force(el, s, e);
   }
 }
 
@@ -498,10 +514,12 @@ struct PhysicalHourglass {
 
 // Flanagan–Belytschko hourglass control of one form (a template parameter:
 // the form is fixed for the loop): the velocity's hourglass content q_a, the
-// form's generalized forces g_a along the shapes γ_a, their work.
+// form's generalized forces g_a along the shapes γ_a, their work. Over the
+// part's sound elements, or only those `only` marks (when given: the
+// selectively reduced elements that fell back to one point).
 template <class Form>
 void calc_hourglass_for_elems(Domain& domain, const Part& part, double dt, const ElementScratch& s,
-                              const Form& form = {}) {
+                              const Form& form = {}, const std::uint8_t* only = nullptr) {
   using namespace element_detail;
   ElementArrays& el = domain.elements;
   const NodeArrays& nd = domain.nodes;
@@ -509,7 +527,7 @@ void calc_hourglass_for_elems(Domain& domain, const Part& part, double dt, const
   const long first = static_cast<long>(part.first_element), last = static_cast<long>(part.last_element);
 #pragma omp parallel for schedule(static) if (last - first > kParallelThreshold)
   for (long e = first; e < last; ++e) {
-    if (!s.sound[e]) continue;
+    if (!s.sound[e] || (only && !only[e])) continue;
     double vx[8], vy[8], vz[8], gamma[4][8], q[4][3], g[4][3], w[4][3];
     HexCoordinates now;
     gather_hourglass_state(nd, el, s, e, vx, vy, vz, gamma, now);
@@ -517,32 +535,6 @@ void calc_hourglass_for_elems(Domain& domain, const Part& part, double dt, const
     form.forces(el, e, coefficient, dt, gamma, q, g, w, now);
     el.hourglass_energy[e] += dt * add_hourglass_forces(el, e, gamma, q, g, w);
   }
-}
-
-// The whole pass over one part, kernel by kernel; the hourglass form is
-// chosen once here, never inside an element loop.
-template <class MaterialModel>
-ElementPassResult calc_stress_and_force_for_elems(Domain& domain, const Part& part, const MaterialModel& material,
-                                                  double dt, ElementScratch& scratch) {
-  ElementPassResult result;
-  result.first_bad_element = calc_kinematics_for_elems(domain, part, dt, scratch);
-  calc_material_update_for_elems(domain, part, material, dt, scratch);
-  calc_bulk_viscosity_for_elems(domain, part, dt, scratch);
-  result.min_stable_dt = calc_stable_dt_for_elems(domain, part, scratch);
-  calc_stress_force_for_elems(domain, part, scratch);
-  switch (domain.controls.hourglass) {
-    case HourglassKind::stiffness:
-      calc_hourglass_for_elems<StiffnessHourglass>(domain, part, dt, scratch);
-      break;
-    case HourglassKind::physical:
-      calc_hourglass_for_elems(domain, part, dt, scratch,
-                               PhysicalHourglass<MaterialModel>{material, stabilization_moduli(material)});
-      break;
-    case HourglassKind::viscous:
-      calc_hourglass_for_elems<ViscousHourglass>(domain, part, dt, scratch);
-      break;
-  }
-  return result;
 }
 
 }  // namespace crater

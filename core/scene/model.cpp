@@ -184,6 +184,9 @@ void fill_controls(FemControls& controls, const v1::Numerics& n) {
     default:
       controls.hourglass = HourglassKind::viscous;
   }
+  controls.formulation = n.element_formulation() == v1::ELEMENT_SELECTIVE_REDUCED
+                             ? ElementFormulation::selective_reduced
+                             : ElementFormulation::one_point;
   controls.bulk_q1 = n.bulk_viscosity_q1();
   controls.bulk_q2 = n.bulk_viscosity_q2();
 }

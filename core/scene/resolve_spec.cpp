@@ -167,6 +167,8 @@ void fill_defaults(v1::JobSpec& spec) {
     numerics.set_hourglass_coefficient(numerics.hourglass_form() == v1::HOURGLASS_PHYSICAL
                                            ? defaults::kPhysicalHourglassCoefficient
                                            : defaults::kHourglassCoefficient);
+  if (numerics.element_formulation() == v1::ELEMENT_FORMULATION_UNSPECIFIED)
+    numerics.set_element_formulation(v1::ELEMENT_ONE_POINT);
   if (!numerics.has_bulk_viscosity_q1()) numerics.set_bulk_viscosity_q1(defaults::kBulkQ1);
   if (!numerics.has_bulk_viscosity_q2()) numerics.set_bulk_viscosity_q2(defaults::kBulkQ2);
   if (!numerics.has_full_model()) numerics.set_full_model(false);
@@ -337,6 +339,9 @@ void validate_numerics(const v1::JobSpec& spec) {
   if (!v1::HourglassForm_IsValid(n.hourglass_form()))
     throw SpecError("numerics.hourglass_form",
                     "unknown; allowed: HOURGLASS_VISCOUS, HOURGLASS_STIFFNESS, HOURGLASS_PHYSICAL");
+  if (!v1::ElementFormulation_IsValid(n.element_formulation()))
+    throw SpecError("numerics.element_formulation",
+                    "unknown; allowed: ELEMENT_ONE_POINT, ELEMENT_SELECTIVE_REDUCED");
   // The physical form's 1 is exact bending; the FB forms' coefficients are fractions.
   const bool physical = n.hourglass_form() == v1::HOURGLASS_PHYSICAL;
   require_range(n.hourglass_coefficient(), 0.0, physical ? 4.0 : 0.5, "numerics.hourglass_coefficient", "");

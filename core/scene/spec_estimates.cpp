@@ -15,6 +15,8 @@ namespace {
 // (~35 doubles, allocated for every target element), ~25 per node.
 constexpr double kBytesPerElement = 960.0;
 constexpr double kBytesPerNode = 240.0;
+// The selectively reduced element's eight points: 10 doubles each.
+constexpr double kBytesPerGaussPoints = 8 * 10 * 8.0;
 
 }  // namespace
 
@@ -48,7 +50,8 @@ ModelEstimate estimate_model(const v1::JobSpec& spec) {
                      static_cast<double>(axes.z.size() - 1);
   }
   e.nodes = 1.2 * e.elements + 100.0;
-  e.bytes = e.elements * kBytesPerElement + e.nodes * kBytesPerNode;
+  const bool points = spec.numerics().element_formulation() == v1::ELEMENT_SELECTIVE_REDUCED;
+  e.bytes = e.elements * (kBytesPerElement + (points ? kBytesPerGaussPoints : 0.0)) + e.nodes * kBytesPerNode;
   return e;
 }
 

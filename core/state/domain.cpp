@@ -9,6 +9,8 @@ void persist(Archive& a, Domain& d) {
   a(e.alive, e.volume, e.mass, e.density, e.stress, e.plastic_strain, e.damage, e.volumetric_strain_max,
     e.plastic_volumetric_strain, e.pressure, e.sound_speed, e.damage_strength, e.internal_energy,
     e.hourglass_energy, e.viscous_work, e.deviatoric_work, e.volumetric_work, e.stable_dt, e.hourglass_force, e.corner_fx, e.corner_fy, e.corner_fz);
+  GaussPointArrays& g = e.points;
+  a(g.stress, g.plastic_strain, g.damage, g.volumetric_strain_max, g.plastic_volumetric_strain, g.one_point);
   a(d.erosion);
 }
 

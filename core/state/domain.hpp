@@ -28,6 +28,26 @@ struct NodeArrays {
   std::size_t size() const { return x.size(); }
 };
 
+// The 2x2x2 Gauss points of selectively reduced elements: stress and
+// history, point g of element e at 8e + g. Empty for one-point elements: the
+// element package sizes it only when the formulation needs it.
+struct GaussPointArrays {
+  std::vector<double> stress[6];  // Pa
+  std::vector<double> plastic_strain, damage, volumetric_strain_max, plastic_volumetric_strain;
+  // One per element: 1 once a Gauss point of it inverted (det J ≤ 0 with the
+  // element's volume still positive). Such an element is integrated at its
+  // centre from then on, with the run's hourglass control, from the averages
+  // its points left.
+  std::vector<std::uint8_t> one_point;
+  std::size_t size() const { return damage.size(); }
+  void resize(std::size_t element_count) {
+    one_point.assign(element_count, 0);
+    for (auto& s : stress) s.assign(8 * element_count, 0.0);
+    for (auto* a : {&plastic_strain, &damage, &volumetric_strain_max, &plastic_volumetric_strain})
+      a->assign(8 * element_count, 0.0);
+  }
+};
+
 struct ElementArrays {
   std::vector<int> connectivity;  // 8 per element
   std::vector<std::uint8_t> alive;
@@ -45,6 +65,10 @@ struct ElementArrays {
   std::vector<double> stable_dt;                               // s
   std::vector<double> hourglass_force;  // N, 12 per element (stiffness forms; the physical one in the element frame)
   std::vector<double> corner_fx, corner_fy, corner_fz;         // N, 8 per element
+  // Selectively reduced elements: the per-point state, of which the arrays
+  // above hold the volume averages (stress, plastic strain, damage, μ
+  // history, pressure, D_s) and the largest sound speed.
+  GaussPointArrays points;
   std::size_t size() const { return alive.size(); }
 };
 
@@ -67,6 +91,7 @@ struct Body {
 };
 
 enum class HourglassKind { viscous, stiffness, physical };
+enum class ElementFormulation { one_point, selective_reduced };
 
 // The element numerics of a run. No defaults here: the scene fills them,
 // from the spec or from core/scene/defaults (defaults::fem_controls()),
@@ -75,6 +100,7 @@ struct FemControls {
   double time_step_scale = 0.0;
   double hourglass_coefficient = 0.0;
   HourglassKind hourglass = HourglassKind::viscous;
+  ElementFormulation formulation = ElementFormulation::one_point;
   double bulk_q1 = 0.0, bulk_q2 = 0.0;
 };
 

@@ -29,6 +29,7 @@ slow='^(Velocities/PenetrationRange|PenetrationCrushedLayer|PenetrationSymmetry|
 slow+='|^PenetrationErosion\.OffNeverLosesMass$|^Checkpoint\.PenetrationWithActiveParticlesAndContactPairsContinuesBitwise$'
 slow+='|^ObliqueImpact\.(HalfAndFullModelsAgreeAndKeepTheEnergyBalance|HalfModelAtVanishingObliquityIsTheQuarterModel)$'
 slow+='|^Checkpoint\.ObliqueShotInAHalfModelContinuesBitwise$'
+slow+='|^SelectiveReducedShot\.|^Checkpoint\.SelectiveReducedShotContinuesBitwise$'
 # The server tests: the real daemon and CLI driven by the integration tests
 # (not the throughput comparison, which is about speed, nor the container
 # test). The fast subset leaves out test_restart, whose jobs are killed and

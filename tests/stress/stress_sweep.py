@@ -2,7 +2,7 @@
 """Randomized stress sweep of the solver (issue 12 item 3).
 
 Scenes are drawn from a seeded generator over the whole space a user may
-write: both scenes, every erosion mode and hourglass form, velocity
+write: both scenes, every erosion mode, hourglass form and element formulation, velocity
 50-3000 m/s, friction 0-1, QH, step scale 0.2-1, element sizes, 1 or 2
 threads, thin targets. Each runs through `crater run`, and must end
 
@@ -61,6 +61,11 @@ def numerics(rng: random.Random, element_size: float, end_time: float) -> dict:
     coefficient = rng.uniform(0.2, 3.0) if form == "HOURGLASS_PHYSICAL" else rng.uniform(0.01, 0.3)
     return {"elementSize": element_size, "endTime": end_time, "hourglassForm": form,
             "hourglassCoefficient": round(coefficient, 4), "timeStepScale": round(rng.uniform(0.2, 1.0), 3)}
+
+
+def element_formulation(rng: random.Random) -> dict:
+    """A third of the scenes on the selectively reduced element (eight Gauss points, no hourglass modes)."""
+    return {"elementFormulation": "ELEMENT_SELECTIVE_REDUCED"} if rng.random() < 1 / 3 else {}
 
 
 FSP_DIAMETER = 5.385e-3  # m, the default projectile's
@@ -133,11 +138,12 @@ def generate(seed: int, count: int) -> list[tuple[str, dict, int]]:
     rng = random.Random(seed)
     scenes = []
     for index in range(count):
-        # The nose and the tilt come from streams of their own, so the other
+        # The nose, the tilt and the element come from streams of their own, so the other
         # draws of every scene are those they were before either existed.
         nose_rng = random.Random(f"{seed}-{index}-nose")
         tilt_rng = random.Random(f"{seed}-{index}-obliquity")
         spec = penetration_scene(rng, nose_rng, tilt_rng) if rng.random() < 0.7 else rigid_wall_scene(rng)
+        spec["numerics"].update(element_formulation(random.Random(f"{seed}-{index}-element")))
         name = f"s{seed}-{index:03d}"
         spec["name"] = name
         scenes.append((name, spec, rng.choice((1, 2))))

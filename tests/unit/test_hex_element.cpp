@@ -2,29 +2,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
-#include "fem/element_kernels.hpp"
+#include "fem/element_pass.hpp"
 #include "fem/hex_geometry.hpp"
-#include "scene/model.hpp"
+#include "unit/single_element.hpp"
 
 namespace crater {
 namespace {
 
-// A unit cube with every node moved randomly by up to 20% of its size.
-HexCoordinates distorted_hex(unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
-  const double corners[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                                {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-  HexCoordinates c;
-  for (int i = 0; i < 8; ++i) {
-    c.x[i] = corners[i][0] + jitter(rng);
-    c.y[i] = corners[i][1] + jitter(rng);
-    c.z[i] = corners[i][2] + jitter(rng);
-  }
-  return c;
-}
+using testing::distorted_hex;
+using testing::single_element_domain;
 
 // Volume by 2x2x2 Gauss quadrature of det J (exact: det J is of degree <= 2
 // in each reference coordinate): an independent check of the closed form.
@@ -74,17 +61,6 @@ TEST(HexGeometry, VolumeAndGradientAreExactOnDistortedElements) {
       EXPECT_NEAR(g.bz[i], (gauss_volume(plus) - gauss_volume(minus)) / (2 * h), 1e-8);
     }
   }
-}
-
-// One element in a Domain, for driving the element pass directly.
-Domain single_element_domain(const HexCoordinates& c, const Material& material) {
-  BodyMesh body;
-  for (int i = 0; i < 8; ++i) body.mesh.add_node(c.x[i], c.y[i], c.z[i]);
-  body.mesh.add_element({0, 1, 2, 3, 4, 5, 6, 7});
-  body.material = material;
-  Domain d;
-  assemble_domain(d, {body}, SymmetryPlanes{});
-  return d;
 }
 
 TEST(HexPatch, LinearVelocityGivesExactUniformRateOfDeformation) {

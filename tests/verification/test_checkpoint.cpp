@@ -114,6 +114,16 @@ TEST(Checkpoint, PenetrationWithActiveParticlesAndContactPairsContinuesBitwise) 
       400);
 }
 
+TEST(Checkpoint, SelectiveReducedShotContinuesBitwise) {
+  // The eight Gauss points' stress and history, and which elements fell
+  // back to one point, are state the checkpoint must carry.
+  const std::string shot =
+      R"({"penetration": {"impactVelocity": 500, "erosion": "EROSION_OFF", "target": {"box":)"
+      R"( {"sizeX": 0.05, "sizeY": 0.05, "sizeZ": 0.05}}}, "numerics": {"elementSize": 0.0015,)"
+      R"( "elementFormulation": "ELEMENT_SELECTIVE_REDUCED"}})";
+  check_restart(shot, [](const Simulation& s) { return s.cycle() >= 300; }, 300);
+}
+
 // Every dataset of a result file (a group's members, recursively) with its
 // raw bytes, the wall-clock ones left out: they time the machine.
 void collect_datasets(hid_t group, const std::string& prefix, std::map<std::string, std::vector<char>>& out) {

@@ -77,6 +77,19 @@ TEST(TaylorBar, PhysicalHourglassFormMatchesPublishedBenchmark) {
   EXPECT_LT(std::abs(r.energy_error), 0.01);
 }
 
+TEST(TaylorBar, SelectiveReducedElementMatchesPublishedBenchmark) {
+  // The same benchmark and bounds with ELEMENT_SELECTIVE_REDUCED: no
+  // hourglass control at all (its work must be exactly zero), the copper's
+  // flow resisted by its eight Gauss points alone.
+  const TaylorResult r = run_taylor(6.4e-4, false, R"(, "elementFormulation": "ELEMENT_SELECTIVE_REDUCED")");
+  std::printf("Taylor bar h=0.64 mm, selectively reduced: final length %.3f mm, footprint radius %.3f mm, energy error %.2e\n",
+              r.length * 1e3, r.footprint_radius * 1e3, r.energy_error);
+  EXPECT_NEAR(r.length, 21.54e-3, 0.02 * 21.54e-3);
+  EXPECT_NEAR(r.footprint_radius, 7.07e-3, 0.05 * 7.07e-3);
+  EXPECT_EQ(r.hourglass, 0.0);
+  EXPECT_LT(std::abs(r.energy_error), 0.01);
+}
+
 TEST(TaylorBar, QuarterAndFullModelsAgree) {
   // The full mesh is the quarter mesh mirrored, so both solve the same
   // discrete problem; only the order of floating-point sums differs, and
