@@ -61,78 +61,116 @@ struct GaussPointTables {
   }
 };
 
+// A field over the element (positions, velocities) as the trilinear map
+// f(ξ,η,ζ) = Σ_k a_k m_k with the monomials m = 1, ξ, η, ζ, ξη, ηζ, ζξ, ξηζ:
+// a_k = Σ_I m_k(ξ_I) f_I / 8, once per element. Its natural derivatives at
+// any point then cost 9 products per component instead of 24.
+struct TrilinearField {
+  double a[8][3];  // [monomial][component]
+};
+
+inline void trilinear_field(const double* fx, const double* fy, const double* fz, TrilinearField& f) {
+  const auto& s = GaussPointTables::kCornerSigns;
+  const double* comps[3] = {fx, fy, fz};
+  for (int r = 0; r < 3; ++r) {
+    double a[8] = {};
+    for (int i = 0; i < 8; ++i) {
+      const double v = 0.125 * comps[r][i];
+      const double xi = s[0][i], eta = s[1][i], zeta = s[2][i];
+      a[0] += v;
+      a[1] += xi * v;
+      a[2] += eta * v;
+      a[3] += zeta * v;
+      a[4] += xi * eta * v;
+      a[5] += eta * zeta * v;
+      a[6] += zeta * xi * v;
+      a[7] += xi * eta * zeta * v;
+    }
+    for (int k = 0; k < 8; ++k) f.a[k][r] = a[k];
+  }
+}
+
+// ∂f_r/∂ξ_d at Gauss point g (for positions: the Jacobian J_rd).
+inline void natural_derivative(const TrilinearField& f, int g, double (&j)[3][3]) {
+  const double q = 1.0 / std::sqrt(3.0);
+  const double xi = q * GaussPointTables::kCornerSigns[0][g], eta = q * GaussPointTables::kCornerSigns[1][g],
+               zeta = q * GaussPointTables::kCornerSigns[2][g];
+  for (int r = 0; r < 3; ++r) {
+    const double* a[8] = {&f.a[0][r], &f.a[1][r], &f.a[2][r], &f.a[3][r],
+                          &f.a[4][r], &f.a[5][r], &f.a[6][r], &f.a[7][r]};
+    j[r][0] = *a[1] + *a[4] * eta + *a[6] * zeta + *a[7] * eta * zeta;
+    j[r][1] = *a[2] + *a[4] * xi + *a[5] * zeta + *a[7] * zeta * xi;
+    j[r][2] = *a[3] + *a[5] * eta + *a[6] * xi + *a[7] * xi * eta;
+  }
+}
+
+// C = det(J)·J^{-T} (so ∇N_I = C ∂N_I/∂ξ / det J); returns det J.
+inline double cofactor(const double (&j)[3][3], double (&c)[3][3]) {
+  c[0][0] = j[1][1] * j[2][2] - j[1][2] * j[2][1];
+  c[0][1] = j[1][2] * j[2][0] - j[1][0] * j[2][2];
+  c[0][2] = j[1][0] * j[2][1] - j[1][1] * j[2][0];
+  c[1][0] = j[0][2] * j[2][1] - j[0][1] * j[2][2];
+  c[1][1] = j[0][0] * j[2][2] - j[0][2] * j[2][0];
+  c[1][2] = j[0][1] * j[2][0] - j[0][0] * j[2][1];
+  c[2][0] = j[0][1] * j[1][2] - j[0][2] * j[1][1];
+  c[2][1] = j[0][2] * j[1][0] - j[0][0] * j[1][2];
+  c[2][2] = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+  return j[0][0] * c[0][0] + j[0][1] * c[0][1] + j[0][2] * c[0][2];
+}
+
 // ∂N_I/∂x at one Gauss point and its weight w·det J (its share of the volume).
 struct PointGradient {
   double bx[8], by[8], bz[8];
   double volume = 0.0;
 };
 
-// The Jacobian J_rd = Σ_I x_rI ∂N_I/∂ξ_d at point g; its determinant.
-inline double gauss_point_jacobian(const HexCoordinates& c, int g, double (&jac)[3][3]) {
-  const auto& dn = GaussPointTables::get().dn[g];
-  const double* coords[3] = {c.x, c.y, c.z};
-  for (int r = 0; r < 3; ++r)
-    for (int d = 0; d < 3; ++d) {
-      double sum = 0.0;
-      for (int i = 0; i < 8; ++i) sum += coords[r][i] * dn[d][i];
-      jac[r][d] = sum;
-    }
-  return jac[0][0] * (jac[1][1] * jac[2][2] - jac[1][2] * jac[2][1]) -
-         jac[0][1] * (jac[1][0] * jac[2][2] - jac[1][2] * jac[2][0]) +
-         jac[0][2] * (jac[1][0] * jac[2][1] - jac[1][1] * jac[2][0]);
-}
-
-// Returns false (and leaves `out` partial) where det J ≤ 0: the point is inverted.
+// The gradient operator at point g, spelled out (the kernels use the
+// trilinear fields directly; this is what they are checked against).
+// Returns false where det J ≤ 0: the point is inverted.
 inline bool gauss_point_gradient(const HexCoordinates& c, int g, PointGradient& out) {
-  double j[3][3];
-  const double det = gauss_point_jacobian(c, g, j);
-  if (!(det > 0.0)) {
-    out.volume = det;
-    return false;
-  }
-  // ∇N = J^{-T} ∂N/∂ξ: with the cofactor matrix C of J, J^{-T} = C / det.
-  const double cof[3][3] = {{j[1][1] * j[2][2] - j[1][2] * j[2][1], j[1][2] * j[2][0] - j[1][0] * j[2][2],
-                             j[1][0] * j[2][1] - j[1][1] * j[2][0]},
-                            {j[0][2] * j[2][1] - j[0][1] * j[2][2], j[0][0] * j[2][2] - j[0][2] * j[2][0],
-                             j[0][1] * j[2][0] - j[0][0] * j[2][1]},
-                            {j[0][1] * j[1][2] - j[0][2] * j[1][1], j[0][2] * j[1][0] - j[0][0] * j[1][2],
-                             j[0][0] * j[1][1] - j[0][1] * j[1][0]}};
+  TrilinearField x;
+  trilinear_field(c.x, c.y, c.z, x);
+  double j[3][3], cof[3][3];
+  natural_derivative(x, g, j);
+  out.volume = cofactor(j, cof);  // weight 1
+  if (!(out.volume > 0.0)) return false;
   const auto& dn = GaussPointTables::get().dn[g];
-  const double inv = 1.0 / det;
   double* grads[3] = {out.bx, out.by, out.bz};
   for (int r = 0; r < 3; ++r)
     for (int i = 0; i < 8; ++i)
-      grads[r][i] = inv * (cof[r][0] * dn[0][i] + cof[r][1] * dn[1][i] + cof[r][2] * dn[2][i]);
-  out.volume = det;  // weight 1
+      grads[r][i] = (cof[r][0] * dn[0][i] + cof[r][1] * dn[1][i] + cof[r][2] * dn[2][i]) / out.volume;
   return true;
 }
 
 namespace selective_detail {
 
-// The smallest w·det J of the eight points (non-positive: an inverted point).
-inline double smallest_point_volume(const HexCoordinates& c) {
-  double smallest = std::numeric_limits<double>::infinity();
+// Whether every point of the element is of positive det J.
+inline bool no_point_inverted(const TrilinearField& x) {
   for (int g = 0; g < 8; ++g) {
-    double j[3][3];
-    smallest = std::min(smallest, gauss_point_jacobian(c, g, j));
+    double j[3][3], cof[3][3];
+    natural_derivative(x, g, j);
+    if (!(cofactor(j, cof) > 0.0)) return false;
   }
-  return smallest;
+  return true;
 }
 
-// Velocity gradient at one point, then the B-bar rate: the point's own
-// deviator with the element's mean volume rate `mean_trace`.
-inline void point_rates(const PointGradient& pg, const double* vx, const double* vy, const double* vz,
-                        double mean_trace, double (&d)[6], double (&w)[3]) {
-  double l[3][3] = {};
-  for (int i = 0; i < 8; ++i) {
-    const double v[3] = {vx[i], vy[i], vz[i]};
-    const double b[3] = {pg.bx[i], pg.by[i], pg.bz[i]};
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) l[r][c] += v[r] * b[c];
-  }
-  split_velocity_gradient(l, 1.0, d, w);
+// The rates at point g: L = (∂v/∂ξ) J^{-1} = (∂v/∂ξ) Cᵀ / det J, then the
+// B-bar rate, the point's own deviator with the element's mean volume rate
+// `mean_trace`. Returns the point's det J (≤ 0: inverted, rates not set).
+inline double point_rates(const TrilinearField& x, const TrilinearField& v, int g, double mean_trace,
+                          double (&d)[6], double (&w)[3]) {
+  double j[3][3], cof[3][3], dv[3][3];
+  natural_derivative(x, g, j);
+  const double det = cofactor(j, cof);
+  if (!(det > 0.0)) return det;
+  natural_derivative(v, g, dv);
+  double l[3][3];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) l[r][c] = dv[r][0] * cof[c][0] + dv[r][1] * cof[c][1] + dv[r][2] * cof[c][2];
+  split_velocity_gradient(l, 1.0 / det, d, w);
   const double shift = (mean_trace - (d[0] + d[1] + d[2])) / 3.0;
   for (int c = 0; c < 3; ++c) d[c] += shift;
+  return det;
 }
 
 // What the eight points add up to for their element.
@@ -197,15 +235,18 @@ bool update_element_at_points(ElementArrays& el, ElementScratch& s, const NodeAr
   HexCoordinates now, mid;
   double vx[8], vy[8], vz[8];
   element_detail::gather_step_geometry(nd, &el.connectivity[8 * e], dt, now, mid, vx, vy, vz);
-  if (!(smallest_point_volume(now) > 0.0)) return false;
+  TrilinearField x_now, x_mid, v;
+  trilinear_field(now.x, now.y, now.z, x_now);
+  if (!no_point_inverted(x_now)) return false;
+  trilinear_field(mid.x, mid.y, mid.z, x_mid);
+  trilinear_field(vx, vy, vz, v);
   const double mean_trace = s.strain_rate[0][e] + s.strain_rate[1][e] + s.strain_rate[2][e];
   const double density = el.mass[e] / el.volume[e];
   PointSums sums;
   for (int g = 0; g < 8; ++g) {
-    PointGradient pg;
-    if (!gauss_point_gradient(mid, g, pg)) return false;
     double d[6], w[3];
-    point_rates(pg, vx, vy, vz, mean_trace, d, w);
+    const double point_volume = point_rates(x_mid, v, g, mean_trace, d, w);
+    if (!(point_volume > 0.0)) return false;
     const std::size_t k = 8 * static_cast<std::size_t>(e) + static_cast<std::size_t>(g);
     PointState state;
     load_point(el.points, k, state);
@@ -222,7 +263,7 @@ bool update_element_at_points(ElementArrays& el, ElementScratch& s, const NodeAr
     const double power = 0.5 * (stress_power_density(old_stress, d) + stress_power_density(state.stress, d));
     const double mean = (old_stress[0] + old_stress[1] + old_stress[2] + state.stress[0] + state.stress[1] +
                          state.stress[2]) / 6.0;
-    sums.add(pg.volume, state, response, power, mean);
+    sums.add(point_volume, state, response, power, mean);
   }
   sums.store(el, e);
   el.density[e] = density;
@@ -276,20 +317,28 @@ inline void calc_selective_reduced_force_for_elems(Domain& domain, const Part& p
     }
     HexCoordinates now;
     gather_coordinates(nd, &el.connectivity[8 * e], now);
+    TrilinearField x;
+    trilinear_field(now.x, now.y, now.z, x);
+    const auto& tables = GaussPointTables::get();
     double fx[8] = {}, fy[8] = {}, fz[8] = {}, mean_sum = 0.0, volume = 0.0;
     for (int g = 0; g < 8; ++g) {
-      PointGradient pg;
-      gauss_point_gradient(now, g, pg);  // not inverted: the update kernel fell back otherwise
+      // V_g dev σ_g·∇N_I = (dev σ_g C_g) ∂N_I/∂ξ: no inverse needed.
+      double j[3][3], cof[3][3];
+      natural_derivative(x, g, j);
+      const double v = cofactor(j, cof);  // > 0: the update kernel fell back otherwise
       const std::size_t k = 8 * static_cast<std::size_t>(e) + static_cast<std::size_t>(g);
       const double mean = (points.stress[0][k] + points.stress[1][k] + points.stress[2][k]) / 3.0;
-      const double v = pg.volume;
-      const double sxx = v * (points.stress[0][k] - mean), syy = v * (points.stress[1][k] - mean),
-                   szz = v * (points.stress[2][k] - mean);
-      const double sxy = v * points.stress[3][k], syz = v * points.stress[4][k], szx = v * points.stress[5][k];
+      const double dev[3][3] = {{points.stress[0][k] - mean, points.stress[3][k], points.stress[5][k]},
+                                {points.stress[3][k], points.stress[1][k] - mean, points.stress[4][k]},
+                                {points.stress[5][k], points.stress[4][k], points.stress[2][k] - mean}};
+      double a[3][3];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) a[r][c] = dev[r][0] * cof[0][c] + dev[r][1] * cof[1][c] + dev[r][2] * cof[2][c];
+      const auto& dn = tables.dn[g];
       for (int i = 0; i < 8; ++i) {
-        fx[i] -= sxx * pg.bx[i] + sxy * pg.by[i] + szx * pg.bz[i];
-        fy[i] -= sxy * pg.bx[i] + syy * pg.by[i] + syz * pg.bz[i];
-        fz[i] -= szx * pg.bx[i] + syz * pg.by[i] + szz * pg.bz[i];
+        fx[i] -= a[0][0] * dn[0][i] + a[0][1] * dn[1][i] + a[0][2] * dn[2][i];
+        fy[i] -= a[1][0] * dn[0][i] + a[1][1] * dn[1][i] + a[1][2] * dn[2][i];
+        fz[i] -= a[2][0] * dn[0][i] + a[2][1] * dn[1][i] + a[2][2] * dn[2][i];
       }
       mean_sum += v * mean;
       volume += v;
