@@ -59,6 +59,8 @@ int main(int argc, char** argv) {
       submit->add_option("--obliquity", obliquity, "degrees from the target normal (penetration)");
   submit->add_option("--erosion", overrides.erosion, "off, delete or sph");
   auto* size_option = submit->add_option("--element-size", element_size, "impact-zone element size [m]");
+  submit->add_option("--element", overrides.element,
+                     "one-point (uniform strain, hourglass control) or selective-reduced (8 Gauss points)");
   auto* end_option = submit->add_option("--end-time", end_time, "simulated end time [s]");
   auto* interval_option =
       submit->add_option("--history-interval", history_interval, "history sample interval [s]");

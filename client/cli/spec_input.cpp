@@ -79,6 +79,14 @@ void apply_overrides(const SpecOverrides& overrides, v1::JobSpec& spec) {
     else spec.mutable_penetration()->set_erosion(mode);
   }
   if (overrides.element_size) spec.mutable_numerics()->set_element_size(*overrides.element_size);
+  if (!overrides.element.empty()) {
+    if (overrides.element == "one-point") spec.mutable_numerics()->set_element_formulation(v1::ELEMENT_ONE_POINT);
+    else if (overrides.element == "selective-reduced")
+      spec.mutable_numerics()->set_element_formulation(v1::ELEMENT_SELECTIVE_REDUCED);
+    else
+      throw SpecError("numerics.element_formulation",
+                      "'" + overrides.element + "'; allowed: one-point, selective-reduced");
+  }
   if (overrides.end_time) spec.mutable_numerics()->set_end_time(*overrides.end_time);
   if (overrides.history_interval) {
     spec.mutable_output()->set_history_interval(*overrides.history_interval);

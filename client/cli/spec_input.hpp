@@ -22,6 +22,7 @@ struct SpecOverrides {
   std::optional<double> obliquity;   // degrees from the target normal (penetration only)
   std::string erosion;               // off | delete | sph
   std::optional<double> element_size;  // m
+  std::string element;                 // one-point | selective-reduced
   std::optional<double> end_time;      // s
   std::optional<double> history_interval;  // s
   std::string name;
