@@ -201,15 +201,24 @@ struct HjcMaterial {
   // Normalised flow stress sigma* at normalised pressure P* (eq. 6; in
   // tension linear from A(1-D) at P* = 0 to zero at P* = -T*(1-D)).
   double normalized_strength(double p_star, double damage, double rate) const {
-    if (p_star > 0.0)
-      return std::min(smax, (a * (1.0 - damage) + b * std::pow(p_star, n)) * rate);
+    return normalized_strength(p_star, damage, rate, pressure_hardening(p_star));
+  }
+  // With B P*^N given (pressure_hardening): the update needs it twice.
+  double normalized_strength(double p_star, double damage, double rate, double hardening) const {
+    if (p_star > 0.0) return std::min(smax, (a * (1.0 - damage) + hardening) * rate);
     const double t_star = t / fc;
     return std::max(0.0, a * ((1.0 - damage) + p_star / t_star) * rate);
   }
 
+  // B P*^N of eqs. 6 and 10 in compression (0 otherwise, where neither reads it).
+  double pressure_hardening(double p_star) const { return p_star > 0.0 ? b * std::pow(p_star, n) : 0.0; }
+
   // Flow stress in Pa at pressure P in Pa.
   double flow_stress(double pressure, double damage, double rate) const {
     return fc * normalized_strength(pressure / fc, damage, rate);
+  }
+  double flow_stress(double pressure, double damage, double rate, double hardening) const {
+    return fc * normalized_strength(pressure / fc, damage, rate, hardening);
   }
 
   // Plastic strain to fracture max(EFMIN, D1 (P* + T*)^D2).
@@ -221,14 +230,19 @@ struct HjcMaterial {
   // Eq. 7 for one step (only compaction, a positive mu_p increment, feeds it).
   double damage_increment(double plastic_strain_increment, double plastic_volumetric_increment,
                           double p_star) const {
-    return (plastic_strain_increment + std::max(0.0, plastic_volumetric_increment)) /
-           fracture_strain(p_star);
+    const double strain = plastic_strain_increment + std::max(0.0, plastic_volumetric_increment);
+    // An elastic step: no fracture strain (a pow) to divide zero by.
+    if (strain == 0.0) return 0.0;
+    return strain / fracture_strain(p_star);
   }
 
   // D_s (eqs. 10-11) in Pa. Zero at or beyond the damaged tensile limit.
   double damage_strength(double pressure, double damage, double rate) const {
+    return damage_strength(pressure, damage, rate, pressure_hardening(pressure / fc));
+  }
+  double damage_strength(double pressure, double damage, double rate, double hardening) const {
     const double p_star = pressure / fc;
-    if (p_star > 0.0) return fc * std::min(smax, a * (1.0 - damage) + b * std::pow(p_star, n)) * rate;
+    if (p_star > 0.0) return fc * std::min(smax, a * (1.0 - damage) + hardening) * rate;
     if (pressure <= tension_cutoff(damage)) return 0.0;
     return fc * std::max(0.0, a * (1.0 - damage) + a * pressure / t) * rate;
   }
@@ -269,7 +283,8 @@ struct HjcMaterial {
     for (int i = 0; i < 3; ++i) deviator[i] = s[i] - mean_old + 2.0 * g * deviatoric_increment[i];
     for (int i = 3; i < 6; ++i) deviator[i] = s[i] + 2.0 * g * deviatoric_increment[i];
     const double trial = std::sqrt(1.5 * double_dot(deviator));
-    const double flow = flow_stress(pressure, damage_before, rate);
+    const double hardening = pressure_hardening(pressure / fc);
+    const double flow = flow_stress(pressure, damage_before, rate, hardening);
     double plastic_increment = 0.0;
     if (trial > flow) {
       plastic_increment = (trial - flow) / (3.0 * g);
@@ -289,7 +304,7 @@ struct HjcMaterial {
     out.pressure = pressure;
     out.sound_speed =
         std::sqrt(max_bulk_modulus(mu_max, mu_plock) / density + 4.0 / 3.0 * g / kin.density);
-    out.damage_strength = damage_strength(pressure, state.damage, rate);
+    out.damage_strength = damage_strength(pressure, state.damage, rate, hardening);
   }
 
   // a:a for a symmetric tensor stored xx, yy, zz, xy, yz, zx (tensor shears).
