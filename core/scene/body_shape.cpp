@@ -3,13 +3,13 @@
 #include <numbers>
 #include <vector>
 
+#include "base/angles.hpp"
 #include "mesh/nosed_cylinder.hpp"
 #include "scene/spec_estimates.hpp"
 
 namespace crater {
 
 namespace {
-constexpr double kDegree = std::numbers::pi / 180.0;
 }
 
 NoseProfile nose_profile(const v1::Cylinder& cylinder) {
@@ -21,7 +21,7 @@ NoseProfile nose_profile(const v1::Cylinder& cylinder) {
     case v1::Nose::kHemisphere:
       return NoseProfile::hemisphere(radius);
     case v1::Nose::kCone:
-      return NoseProfile::cone(radius, nose.cone().half_angle() * kDegree);
+      return NoseProfile::cone(radius, radians(nose.cone().half_angle()));
     default:
       return NoseProfile::flat(radius);
   }

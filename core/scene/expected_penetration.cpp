@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "base/angles.hpp"
 #include "scene/body_shape.hpp"
 
 namespace crater {
@@ -51,7 +52,7 @@ double nose_factor(const v1::Cylinder& cylinder) {
     return (8.0 * psi - 1.0) / (24.0 * psi * psi);
   }
   if (nose.has_cone()) {
-    const double s = std::sin(nose.cone().half_angle() * kPi / 180.0);
+    const double s = std::sin(radians(nose.cone().half_angle()));
     return s * s;
   }
   return 1.0;

@@ -1,6 +1,6 @@
 #include "scene/model_symmetry.hpp"
 
-#include <numbers>
+#include "base/angles.hpp"
 
 namespace crater {
 
@@ -11,7 +11,7 @@ SymmetryPlanes model_symmetry(const v1::JobSpec& spec) {
 }
 
 double obliquity_radians(const v1::JobSpec& spec) {
-  return spec.has_penetration() ? spec.penetration().obliquity() * std::numbers::pi / 180.0 : 0.0;
+  return spec.has_penetration() ? radians(spec.penetration().obliquity()) : 0.0;
 }
 
 }  // namespace crater

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
+#include "base/angles.hpp"
 #include "mesh/mesh.hpp"
 #include "scene/expected_penetration.hpp"
 
@@ -45,7 +45,7 @@ TargetAxes penetration_target_axes(const v1::PenetrationScene& scene, double h, 
   const double zone_depth = impact_zone_depth(scene);
   // An oblique shot drifts toward +x as it goes down: the zone reaches as far
   // along x as its path would at the zone's depth.
-  const double drift = zone_depth * std::tan(scene.obliquity() * std::numbers::pi / 180.0);
+  const double drift = zone_depth * std::tan(radians(scene.obliquity()));
   TargetAxes axes;
   axes.x = lateral_axis(0.5 * box.size_x(), zone, std::min(zone + drift, 0.5 * box.size_x()), h, planes.x);
   axes.y = lateral_axis(0.5 * box.size_y(), zone, zone, h, planes.y);
