@@ -46,7 +46,8 @@ std::array<double, 3> HistorySampler::projectile_velocity_vector() const {
 
 double HistorySampler::projectile_velocity() const {
   const std::array<double, 3> v = projectile_velocity_vector();
-  const std::array<double, 3>& a = model_.impact_direction;
+  // Along the projectile's axis at the start: the impact direction.
+  const double* a = model_.domain.bodies[model_.projectile_body].axis;
   return v[0] * a[0] + v[1] * a[1] + v[2] * a[2];
 }
 

@@ -244,7 +244,6 @@ std::unique_ptr<Model> build_penetration(const v1::JobSpec& spec) {
   const SymmetryPlanes planes = model_symmetry(spec);
   BodyMesh projectile = mesh_body(p.projectile(), h, planes);
   aim_projectile(projectile, obliquity_radians(spec), p.impact_velocity(), kInitialGapFraction * h);
-  model->impact_direction = projectile.axis;
   BodyMesh target;
   const TargetAxes axes = penetration_target_axes(p, h, planes);
   target.mesh = make_box_mesh(axes.x, axes.y, axes.z);

@@ -43,8 +43,6 @@ struct Model {
   RigidWall wall;
   v1::ErosionMode erosion = v1::EROSION_OFF;
   double impact_velocity = 0.0;  // m/s
-  // Unit vector of the initial velocity: -z, or tilted toward +x by the obliquity.
-  std::array<double, 3> impact_direction{0.0, 0.0, -1.0};
   double end_time = 0.0, history_interval = 0.0, field_interval = 0.0;  // s
   double min_step_fraction = 1e-3;
   double energy_error_limit = 0.5;
