@@ -1,6 +1,7 @@
 // Grind time of the explicit element cycle: µs per element-cycle for a
 // ~100k-element elastic, J2 and HJC block striking the rigid wall, on one
-// thread and on two, and the two-thread speed-up of each. Compare with
+// thread and on two, and the two-thread speed-up of each; the J2 and HJC
+// blocks once more on the selectively reduced element (eight Gauss points). Compare with
 // LULESH's ~0.34 µs per zone-cycle on one core of these machines (DESIGN §7).
 // Each figure is printed for people and once more as one JSON line (for
 // comparing commits: `make bench`, with CRATER_COMMIT naming the build).
@@ -18,10 +19,11 @@
 
 namespace {
 
-std::string block_spec(const char* material) {
+std::string block_spec(const char* material, const char* element) {
   return std::string(R"({"rigidWall": {"impactVelocity": 200, "body": {"box": {"sizeX": 0.046, "sizeY": 0.046,)"
                      R"( "sizeZ": 0.046}, "material": )") +
-         material + R"(}}, "numerics": {"elementSize": 0.001, "fullModel": true, "endTime": 1e-3}})";
+         material + R"(}}, "numerics": {"elementSize": 0.001, "fullModel": true, "endTime": 1e-3, "elementFormulation": ")" +
+         element + R"("}})";
 }
 
 // The build this figure belongs to, from the environment (make bench sets it).
@@ -31,9 +33,9 @@ const char* commit() {
 }
 
 // µs per element-cycle of `cycles` steps after a warm-up; < 0 if a step failed.
-double grind(const char* name, const char* material, int cycles, int threads) {
+double grind(const char* name, const char* material, const char* element, int cycles, int threads) {
   using namespace crater;
-  const v1::JobSpec spec = resolve_spec(parse_spec_json(block_spec(material)));
+  const v1::JobSpec spec = resolve_spec(parse_spec_json(block_spec(material, element)));
   auto model = build_model(spec);
   omp_set_num_threads(threads);
   std::unique_ptr<Solver> owned = make_solver(*model);
@@ -54,12 +56,12 @@ double grind(const char* name, const char* material, int cycles, int threads) {
   const double element_cycles = static_cast<double>(elements.element_cycles() - before);
   const double us = 1e6 * seconds / element_cycles;
   const std::size_t count = model->domain.elements.size();
-  std::printf("%-8s %7zu elements  %d thread(s)  %6.3f us/element-cycle  (%d cycles in %.2f s)\n", name, count,
-              threads, us, cycles, seconds);
-  std::printf(R"({"benchmark": "grind", "commit": "%s", "material": "%s", "threads": %d, "elements": %zu, )"
-              R"("us_per_element_cycle": %.4f})"
+  std::printf("%-8s %-25s %7zu elements  %d thread(s)  %6.3f us/element-cycle  (%d cycles in %.2f s)\n", name,
+              element, count, threads, us, cycles, seconds);
+  std::printf(R"({"benchmark": "grind", "commit": "%s", "material": "%s", "element": "%s", "threads": %d, )"
+              R"("elements": %zu, "us_per_element_cycle": %.4f})"
               "\n",
-              commit(), name, threads, count, us);
+              commit(), name, element, threads, count, us);
   return us;
 }
 
@@ -70,23 +72,29 @@ int main(int argc, char** argv) {
   struct Block {
     const char* name;
     const char* material;
+    const char* element = "ELEMENT_ONE_POINT";
   };
+  const char* j2 = R"({"density": 7850, "bilinear": {"youngsModulus": 2e11, "poissonRatio": 0.3,)"
+                   R"( "yieldStress": 9.9e8, "tangentModulus": 1.5e10}})";
   const Block blocks[] = {
       {"elastic", R"({"density": 7850, "elastic": {"youngsModulus": 2e11, "poissonRatio": 0.3}})"},
-      {"J2", R"({"density": 7850, "bilinear": {"youngsModulus": 2e11, "poissonRatio": 0.3,)"
-             R"( "yieldStress": 9.9e8, "tangentModulus": 1.5e10}})"},
+      {"J2", j2},
       {"HJC", R"({"hjc": {}})"},  // Table 1 concrete
+      {"J2", j2, "ELEMENT_SELECTIVE_REDUCED"},
+      {"HJC", R"({"hjc": {}})", "ELEMENT_SELECTIVE_REDUCED"},
   };
   int status = 0;
   for (const Block& b : blocks) {
-    const double one = grind(b.name, b.material, cycles, 1), two = grind(b.name, b.material, cycles, 2);
+    const double one = grind(b.name, b.material, b.element, cycles, 1),
+                 two = grind(b.name, b.material, b.element, cycles, 2);
     if (one < 0.0 || two < 0.0) {
       status = 1;
       continue;
     }
-    std::printf(R"({"benchmark": "grind_speedup", "commit": "%s", "material": "%s", "speedup_2_threads": %.3f})"
+    std::printf(R"({"benchmark": "grind_speedup", "commit": "%s", "material": "%s", "element": "%s", )"
+                R"("speedup_2_threads": %.3f})"
                 "\n",
-                commit(), b.name, one / two);
+                commit(), b.name, b.element, one / two);
   }
   return status;
 }
