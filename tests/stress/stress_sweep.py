@@ -232,6 +232,8 @@ def describe(spec: dict) -> str:
              f"mu {scene['friction']:.2f}", n["hourglassForm"].replace("HOURGLASS_", "").lower(),
              f"QH {n['hourglassCoefficient']:.3g}", f"TSSFAC {n['timeStepScale']:.2f}",
              f"h {1e3 * n['elementSize']:.2g} mm"]
+    if n.get("elementFormulation") == "ELEMENT_SELECTIVE_REDUCED":
+        parts.append("selectively reduced")
     if kind == "pen":
         parts.append(f"target z {1e3 * scene['target']['box']['sizeZ']:.1f} mm")
         nose = scene.get("projectile", {}).get("cylinder", {}).get("nose", {})
