@@ -71,9 +71,10 @@ def element_formulation(rng: random.Random) -> dict:
 FSP_DIAMETER = 5.385e-3  # m, the default projectile's
 
 
-def projectile(rng: random.Random) -> dict:
+def projectile(rng: random.Random, element_size: float) -> dict:
     """Half the shots keep the flat FSP; the rest get a hemisphere, an ogive of CRH 0.5-6 or a cone of
-    20-70 degrees on the FSP's diameter, with a shank of 0.5-2 radii behind the nose."""
+    20-70 degrees on the FSP's diameter, with a shank of 0.5-2 radii behind the nose, and at least
+    two elements long (the spec's rule for an element size)."""
     radius = 0.5 * FSP_DIAMETER
     shape = rng.choice(("flat", "flat", "flat", "hemisphere", "ogive", "cone"))
     if shape == "flat":
@@ -86,7 +87,7 @@ def projectile(rng: random.Random) -> dict:
     else:
         angle = round(rng.uniform(20, 70), 1)
         nose, nose_length = {"cone": {"halfAngle": angle}}, radius / math.tan(math.radians(angle))
-    length = nose_length + rng.uniform(0.5, 2.0) * radius
+    length = max(nose_length + rng.uniform(0.5, 2.0) * radius, 2.0 * element_size)
     return {"projectile": {"cylinder": {"length": math.ceil(length * 1e6) / 1e6, "nose": nose}}}
 
 
@@ -106,7 +107,7 @@ def penetration_scene(rng: random.Random, nose_rng: random.Random, tilt_rng: ran
                         "erosion": rng.choice(EROSION_MODES),
                         "target": {"box": {"sizeX": round(side, 4), "sizeY": round(side, 4),
                                            "sizeZ": round(thickness, 5)}},
-                        **projectile(nose_rng), **obliquity(tilt_rng)},
+                        **projectile(nose_rng, element_size), **obliquity(tilt_rng)},
         "numerics": numerics(rng, element_size, rng.choice((2e-5, 3e-5))),
     }
 
