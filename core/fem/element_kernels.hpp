@@ -252,16 +252,12 @@ inline void update_element_at_centre(ElementArrays& el, ElementScratch& s, long 
   PointState state;
   double old_stress[6];
   for (int c = 0; c < 6; ++c) old_stress[c] = state.stress[c] = el.stress[c][e];
-  rotate_stress(state.stress, w, dt);
   load_history(el, static_cast<std::size_t>(e), state);
-  PointKinematics point;
-  for (int c = 0; c < 6; ++c) point.strain_increment[c] = d[c] * dt;
-  point.dt = dt;
-  point.density = el.mass[e] / el.volume[e];
+  const double density = el.mass[e] / el.volume[e];
   PointResponse response;
-  material.update(state, point, response);
+  rotate_and_update(material, state, d, w, dt, density, response);
   store_point(el, static_cast<std::size_t>(e), state, response);
-  el.density[e] = point.density;
+  el.density[e] = density;
   s.stress_power[e] = 0.5 * (stress_power_density(old_stress, d) + stress_power_density(state.stress, d));
   // The resistance budget's split of that work (booked, never read back):
   // the mean stress on the volume change, the deviator on the rest.

@@ -24,7 +24,6 @@
 // and the hourglass control over the elements that fell back to one point.
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "base/tensor.hpp"
 #include "fem/element_kernels.hpp"
@@ -252,13 +251,8 @@ bool update_element_at_points(ElementArrays& el, ElementScratch& s, const NodeAr
     load_point(el.points, k, state);
     double old_stress[6];
     for (int c = 0; c < 6; ++c) old_stress[c] = state.stress[c];
-    rotate_stress(state.stress, w, dt);
-    PointKinematics kin;
-    for (int c = 0; c < 6; ++c) kin.strain_increment[c] = d[c] * dt;
-    kin.dt = dt;
-    kin.density = density;
     PointResponse response;
-    material.update(state, kin, response);
+    rotate_and_update(material, state, d, w, dt, density, response);
     store_point_state(el.points, k, state);
     const double power = 0.5 * (stress_power_density(old_stress, d) + stress_power_density(state.stress, d));
     const double mean = (old_stress[0] + old_stress[1] + old_stress[2] + state.stress[0] + state.stress[1] +

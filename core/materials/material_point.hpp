@@ -11,6 +11,8 @@
 
 #include <cstddef>
 
+#include "base/tensor.hpp"
+
 namespace crater {
 
 // Kinematics of one step at one point.
@@ -58,6 +60,20 @@ inline void store_point(Arrays& a, std::size_t i, const PointState& state, const
   a.pressure[i] = response.pressure;
   a.sound_speed[i] = response.sound_speed;
   a.damage_strength[i] = response.damage_strength;
+}
+
+// One point's step, as every element and particle loop takes it: the stress
+// (loaded, with the history, in `state`) rotated by the Jaumann spin W Δt,
+// then the material's update with D Δt at the current density.
+template <class MaterialModel>
+inline void rotate_and_update(const MaterialModel& material, PointState& state, const double (&d)[6],
+                              const double (&w)[3], double dt, double density, PointResponse& response) {
+  rotate_stress(state.stress, w, dt);
+  PointKinematics point;
+  for (int c = 0; c < 6; ++c) point.strain_increment[c] = d[c] * dt;
+  point.dt = dt;
+  point.density = density;
+  material.update(state, point, response);
 }
 
 }  // namespace crater

@@ -245,14 +245,9 @@ SphStateResult calc_state_for_particles(SphEntries& entries, const NeighbourList
 
     PointState state;
     for (int c = 0; c < 6; ++c) state.stress[c] = p.stress[c][a];
-    rotate_stress(state.stress, w, dt);
     load_history(p, a, state);
-    PointKinematics point;
-    for (int c = 0; c < 6; ++c) point.strain_increment[c] = d[c] * dt;
-    point.dt = dt;
-    point.density = density;
     PointResponse response;
-    material.update(state, point, response);
+    rotate_and_update(material, state, d, w, dt, density, response);
 
     store_point(p, a, state, response);
     p.density[a] = density;

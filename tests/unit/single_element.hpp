@@ -7,17 +7,29 @@
 
 namespace crater::testing {
 
-// A unit cube with every node moved randomly by up to 20% of its size.
-inline HexCoordinates distorted_hex(unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+// A cube of the given side with a corner at the origin, in the corner order
+// of the element.
+inline HexCoordinates cube(double side) {
   const double corners[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
                                 {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
   HexCoordinates c;
   for (int i = 0; i < 8; ++i) {
-    c.x[i] = corners[i][0] + jitter(rng);
-    c.y[i] = corners[i][1] + jitter(rng);
-    c.z[i] = corners[i][2] + jitter(rng);
+    c.x[i] = side * corners[i][0];
+    c.y[i] = side * corners[i][1];
+    c.z[i] = side * corners[i][2];
+  }
+  return c;
+}
+
+// A unit cube with every node moved randomly by up to 20% of its size.
+inline HexCoordinates distorted_hex(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  HexCoordinates c = cube(1.0);
+  for (int i = 0; i < 8; ++i) {
+    c.x[i] += jitter(rng);
+    c.y[i] += jitter(rng);
+    c.z[i] += jitter(rng);
   }
   return c;
 }

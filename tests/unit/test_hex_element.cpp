@@ -10,6 +10,7 @@
 namespace crater {
 namespace {
 
+using testing::cube;
 using testing::distorted_hex;
 using testing::single_element_domain;
 
@@ -176,14 +177,7 @@ TEST(HexHourglass, ViscousFormOnARegularElementIsFlanaganBelytschkos) {
   // cube moving in the ξη mode at u = 10 m/s (v_z = u h_0, so q_0 = 8u and
   // the other modes are zero) dissipates QH ρ c a²/4 · (8u)² per second.
   const double a = 1e-3, rho = 2400.0, young = 3e10, poisson = 0.2, u = 10.0;
-  const double corners[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                                {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-  HexCoordinates c;
-  for (int i = 0; i < 8; ++i) {
-    c.x[i] = a * corners[i][0];
-    c.y[i] = a * corners[i][1];
-    c.z[i] = a * corners[i][2];
-  }
+  const HexCoordinates c = cube(a);
   const ElasticMaterial elastic{rho, young, poisson};
   Domain d = single_element_domain(c, elastic);
   for (int i = 0; i < 8; ++i) d.nodes.vz[i] = u * kHourglassBase[0][i];

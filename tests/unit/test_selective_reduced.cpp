@@ -12,6 +12,7 @@
 namespace crater {
 namespace {
 
+using testing::cube;
 using testing::distorted_hex;
 using testing::single_element_domain;
 
@@ -20,18 +21,6 @@ Domain selective_domain(const HexCoordinates& c, const Material& material) {
   d.controls.formulation = ElementFormulation::selective_reduced;
   d.elements.points.resize(d.elements.size());
   return d;
-}
-
-HexCoordinates cube(double side) {
-  const double corners[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                                {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-  HexCoordinates c;
-  for (int i = 0; i < 8; ++i) {
-    c.x[i] = side * corners[i][0];
-    c.y[i] = side * corners[i][1];
-    c.z[i] = side * corners[i][2];
-  }
-  return c;
 }
 
 TEST(SelectiveReduced, GaussPointsIntegrateTheVolumeAndItsGradientExactly) {
