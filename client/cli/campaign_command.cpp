@@ -215,6 +215,9 @@ class DaemonBackend {
     const auto now = Clock::now();
     const auto since = away_.emplace(point.name(), now).first->second;
     if (std::chrono::duration<double>(now - since).count() < options_.reattach_timeout) return false;
+    // With nowhere else to run it, giving up would only cancel the job (and
+    // its checkpoints) on the daemon it is waiting for: keep waiting.
+    if (!another_answers(point.server())) return false;
     // Given up on: run it elsewhere, and cancel this job if its daemon returns.
     v1::AbandonedJob* abandoned = point.add_abandoned();
     abandoned->set_server(point.server());
@@ -224,6 +227,15 @@ class DaemonBackend {
     point.set_server("");
     away_.erase(point.name());
     return true;
+  }
+
+  bool another_answers(const std::string& away) {
+    for (auto& [server, daemon] : daemons_) {
+      if (server == away) continue;
+      daemon.reachable = load(daemon) >= 0;
+      if (daemon.reachable) return true;
+    }
+    return false;
   }
 
   bool fetch(v1::CampaignPoint& point, Daemon& daemon) {

@@ -157,6 +157,29 @@ def test_a_daemon_away_past_the_reattach_timeout_has_its_point_run_elsewhere_onc
     assert [p["server"] for p in final["points"] if p["name"] == moved] == [second.address]
 
 
+def test_a_lone_daemon_away_past_the_reattach_timeout_keeps_its_point(daemon, tmp_path):
+    # With no other daemon to run it on, giving the point up would only cancel
+    # its job (checkpoints and all) on the daemon it waits for.
+    study = write_study(tmp_path / "s.json", "lone", long(), sweep={"rigidWall.impactVelocity": [60]})
+    out = tmp_path / "out"
+    command = [bin_path("crater"), "campaign", "run", str(study), "--out", str(out), "--server", daemon.address,
+               "--reattach-timeout", "2"]
+    running = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    wait_until(lambda: any(state == "RUNNING" for _, state in campaign_jobs(daemon)), what="the point running")
+    first_id = daemon.client().jobs()[0]["id"]
+    # Each GetJob waits 5 s for the stopped daemon: stopped 12 s, two calls
+    # fail more than the 2 s timeout apart.
+    daemon.process.send_signal(signal.SIGSTOP)
+    time.sleep(12)
+    daemon.process.send_signal(signal.SIGCONT)
+    out_text, err = running.communicate(timeout=HANG_TIMEOUT)
+    assert running.returncode == 0, err + out_text
+    assert campaign_jobs(daemon) == [("p000", "SUCCEEDED")]
+    final = record(out)["points"]
+    assert final[0]["jobId"] == first_id and final[0]["attempts"] == 1
+    assert not final[0].get("abandoned")
+
+
 def test_a_job_the_record_missed_is_adopted_not_submitted_again(daemon, tmp_path):
     # A campaign killed between SubmitJob and saving its record leaves a job
     # the record does not know; the rerun finds it by its labels.
