@@ -137,7 +137,9 @@ def main() -> int:
             submitted += ids
             with watchers.lock:
                 watchers.ids.extend(ids)
-            for job in rng.sample(ids, WAVE // 5):  # the storm: a fifth cancelled at once
+            # The storm: a fifth of the wave cancelled at once, drawn from its
+            # last third, which is still queued when the wave is in.
+            for job in rng.sample(ids[-WAVE // 3:], WAVE // 5):
                 client.cancel(job)
                 cancels += 1
             for job in ids:
