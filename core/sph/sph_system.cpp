@@ -187,8 +187,10 @@ bool SphSystem::build_neighbours(std::string& message) {
     for (std::size_t k = 0; k < reals; ++k) {
       const int s = unsorted_source_[k];
       const std::uint8_t bound = unsorted_bound_[k];
-      // No partner (x_i ≥ 0) can reach an image farther than this from it.
-      const double reach = (p.h[s] + h_max) * grow;
+      // No partner (x_i ≥ 0) can reach an image farther than this from it:
+      // |a − M(j)| ≥ x_a + x_j ≥ x_a. Inflated by 1e-9, as the cell scan is,
+      // so that rounding never drops the image a bound list needs (below).
+      const double reach = (p.h[s] + h_max) * grow * (1.0 + 1e-9);
       const bool near_x = controls_.symmetry.x && p.x[s] < reach;
       const bool near_y = controls_.symmetry.y && p.y[s] < reach;
       if (near_x) add(s, kMirrorX, bound);
@@ -257,8 +259,8 @@ void SphSystem::add_bound_lists() {
     if (!e.real[k]) image_of_[4 * static_cast<std::size_t>(entry_of_[e.source[k]]) + e.mirror[k]] = static_cast<int>(k);
   // Active a found bound j: j's list gets a. Active a found the image
   // M(j) of bound j: by the mirror symmetry, j's list gets M(a), which
-  // exists (a is as close to the plane as its pair is long; a pair at
-  // the image criterion's edge to the last bit is the one left out).
+  // exists (a is no farther from the plane than its pair is long, and the
+  // image criterion has a margin over the pair test's rounding).
   // Parallel over the searchers with atomic cursors: the fill order
   // depends on the threads, the sort that ends it does not.
   const long count = static_cast<long>(total);
