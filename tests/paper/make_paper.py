@@ -35,6 +35,7 @@ from crater.campaign import load_campaign  # noqa: E402
 from crater.daemon import LocalDaemon, find_binary  # noqa: E402
 
 MODES = ["EROSION_OFF", "EROSION_DELETE", "EROSION_TO_SPH"]
+STEP_FLOOR = 0.05  # numerics.minStepFraction of the Figure 13 sweep
 LABEL = {"EROSION_OFF": "no erosion", "EROSION_DELETE": "erosion (deletion)", "EROSION_TO_SPH": "erosion into SPH"}
 COLOUR = {"EROSION_OFF": "tab:blue", "EROSION_DELETE": "tab:red", "EROSION_TO_SPH": "tab:green"}
 
@@ -43,10 +44,15 @@ def studies(quick):
     """The campaigns, by figure. QUICK: a 2 mm impact zone and three velocities."""
     velocities = [300, 800, 1400] if quick else list(range(300, 1401, 100))
     penetration = {"penetration": {}, "numerics": {"elementSize": 0.002 if quick else 7.5e-4}}
+    # Without erosion the crushed elements under the nose cut the step 100-fold from 1100 m/s up
+    # and a run takes hours (README, "Penetration depth against impact velocity"): such a point
+    # stops once its step is a twentieth of the first, as LS-DYNA's DTMIN would, and its depth so
+    # far is a lower bound. The erosion modes keep a fifth of the first step or more.
+    sweep_base = {**penetration, "numerics": {**penetration["numerics"], "minStepFraction": STEP_FLOOR}}
     return {
         "figure4": {"name": "figure4", "base": {"rigidWall": {"impactVelocity": 150}, "numerics": {"endTime": 6e-4}},
                     "sweep": {"rigidWall.erosion": MODES}},
-        "figure13": {"name": "figure13", "base": penetration,
+        "figure13": {"name": "figure13", "base": sweep_base,
                      "sweep": {"penetration.erosion": MODES, "penetration.impactVelocity": velocities}},
         "figure14": {"name": "figure14", "base": penetration,
                      "sweep": {"penetration.erosion": MODES, "penetration.impactVelocity": [500]}},
@@ -161,18 +167,22 @@ def figure_13(out, campaigns):
     velocity_column, mode_column = "penetration.impactVelocity", "penetration.erosion"
     done = table[table["state"] == "SUCCEEDED"]
     image = crater.campaign.depth_plot(done, out / "figure13.png").name
+    stopped = stopped_by_step_floor(directory, velocity_column, mode_column)
     rows = []
-    for velocity in sorted(done[velocity_column].unique()):
+    for velocity in sorted(set(done[velocity_column].unique()) | {v for v, _ in stopped}):
         at = done[done[velocity_column] == velocity]
         depth = {row[mode_column]: row["max_penetration_depth"] for _, row in at.iterrows()}
         lower, upper = forrestal.band(float(velocity))
-        rows.append([f"{velocity:.0f}"] + [f"{1e3 * depth.get(m, math.nan):.2f}" for m in MODES]
-                    + [f"{1e3 * lower:.2f}–{1e3 * upper:.2f}"]
-                    + [f"{depth.get(m, math.nan) / lower:.2f}" for m in MODES])
+        cells = [f"{1e3 * depth[m]:.2f}" if m in depth else
+                 f"≥ {1e3 * stopped[(velocity, m)]:.2f} (stopped: step below {STEP_FLOOR} of the first)"
+                 if (velocity, m) in stopped else "" for m in MODES]
+        rows.append([f"{velocity:.0f}"] + cells + [f"{1e3 * lower:.2f}–{1e3 * upper:.2f}"]
+                    + [f"{depth[m] / lower:.2f}" if m in depth else "" for m in MODES])
     by = {m: done[done[mode_column] == m].sort_values(velocity_column) for m in MODES}
-    over = by["EROSION_DELETE"]["max_penetration_depth"].values / np.maximum(
-        by["EROSION_OFF"]["max_penetration_depth"].values, 1e-12) if len(by["EROSION_OFF"]) == len(
-        by["EROSION_DELETE"]) else np.array([math.nan])
+    # Deletion against no erosion at the velocities both finished (a stopped point has no depth).
+    paired = by["EROSION_DELETE"].merge(by["EROSION_OFF"], on=velocity_column, suffixes=("_delete", "_off"))
+    over = (paired["max_penetration_depth_delete"].values /
+            np.maximum(paired["max_penetration_depth_off"].values, 1e-12)) if len(paired) else np.array([math.nan])
     deletion_over = bool(np.nanmax(over) > 1.5)
     in_band = {m: bool(by[m]["in_band"].all()) if "in_band" in by[m] and len(by[m]) else False for m in MODES}
     ratios = {m: by[m]["depth_over_band_lower"] for m in MODES if len(by[m])}
@@ -187,6 +197,17 @@ def figure_13(out, campaigns):
         f"{ratios['EROSION_TO_SPH'].min():.2f}–{ratios['EROSION_TO_SPH'].max():.2f} (SPH) of the band's lower edge "
         "(README, \"Penetration depth against impact velocity\": Table 1 concrete resists a cavity 40–50% more "
         "than Forrestal's fit).", ""]
+
+
+def stopped_by_step_floor(directory, velocity_column, mode_column):
+    """{(velocity, mode): depth when it stopped} of the points the step floor ended (a lower bound)."""
+    stopped = {}
+    for point in crater.campaign.read_record(directory)["points"]:
+        if point.get("state") != "POINT_FAILED" or "below the floor" not in point.get("message", ""):
+            continue
+        params = point.get("params", {})
+        stopped[(float(params[velocity_column]), params[mode_column])] = point.get("depth", 0.0)
+    return stopped
 
 
 def damage_slice(result):
