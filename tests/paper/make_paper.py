@@ -14,6 +14,7 @@ The campaigns resume: run the same command again after an interruption and finis
 kept (WORK/campaigns/<figure>/, WORK/daemon; --work, default out/paper-work or out/paper-work-quick).
 """
 import argparse
+import json
 import math
 import os
 import sys
@@ -153,12 +154,18 @@ def figure_6(out, campaigns):
              int(runs[m].summary.get("cycles", 0)), f"{runs[m].summary.get('grind_time_element', math.nan):.3f}"]
             for m in walls]
     ordered = per_us.get("EROSION_OFF", 0) >= per_us.get("EROSION_TO_SPH", 0) >= per_us.get("EROSION_DELETE", 0)
+    floor_hits = stopped_by_step_floor(campaigns / "figure13", "penetration.impactVelocity", "penetration.erosion")
+    stopped = sorted(v for v, m in floor_hits if m == "EROSION_OFF")
+    others = sum(m != "EROSION_OFF" for _, m in floor_hits)
+    collapse = (f" The paper's reason, crushed elements shrinking the step, shows from {stopped[0]:.0f} m/s up: "
+                f"{len(stopped)} of the no-erosion runs of Figure 13 had their step fall below {STEP_FLOOR} of "
+                f"the first and were stopped, against {others} with erosion." if stopped else "")
     return ["## Figure 6: cost by mode (500 m/s)", "", f"![]({image})", ""] + table_lines(
         ["mode", "wall time (s)", "simulated (µs)", "wall per µs (s)", "cycles", "grind (µs per element-cycle)"],
         rows) + [
         "", f"*Paper:* no erosion is the slowest (crushed elements shrink the step), erosion the fastest, erosion "
         f"into SPH between. {verdict(ordered)} Compared by wall time per simulated microsecond (each run stops "
-        f"when the projectile is at rest); one thread per job, two jobs at a time.", ""]
+        f"when the projectile is at rest); one thread per job, two jobs at a time.{collapse}", ""]
 
 
 def figure_13(out, campaigns):
@@ -336,8 +343,18 @@ def main():
     os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
     started = time.monotonic()
     run_campaigns(work, args.quick, args.workers)
-    print(write_report(out, work, args.quick, time.monotonic() - started))
+    print(write_report(out, work, args.quick, add_wall_time(work, time.monotonic() - started)))
     return 0
+
+
+def add_wall_time(work, seconds):
+    """The campaigns' wall time summed over every invocation on this work directory (a resumed
+    `make paper` reports the whole cost, not the last few seconds)."""
+    path = work / "wall_time.json"
+    total = json.loads(path.read_text())["seconds"] if path.exists() else 0.0
+    total += seconds
+    path.write_text(json.dumps({"seconds": total}))
+    return total
 
 
 if __name__ == "__main__":
