@@ -42,7 +42,21 @@ def problems(out: Path):
             found.append(f"'{title}' has a missing value (nan) in its table")
         if "reproduced.**" not in section.lower():
             found.append(f"'{title}' has no verdict on the paper's finding")
+        if title == "Figure 13":
+            found += depth_table_gaps(rows)
     return found
+
+
+def depth_table_gaps(rows):
+    """Figure 13's table: every velocity has a depth for each of the three modes, finished or, for a
+    point the step floor stopped, its lower bound ("≥ ... (stopped ...)")."""
+    gaps = []
+    for row in rows[2:]:  # after the header and the alignment row
+        cells = [cell.strip() for cell in row.strip().strip("|").split("|")]
+        for mode, cell in zip(("off", "delete", "SPH"), cells[1:4]):
+            if not cell or (cell.startswith("≥") and "stopped" not in cell):
+                gaps.append(f"Figure 13 has no {mode} depth at {cells[0]} m/s")
+    return gaps
 
 
 if __name__ == "__main__":

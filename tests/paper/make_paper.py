@@ -17,6 +17,7 @@ import argparse
 import json
 import math
 import os
+import re
 import sys
 import time
 from pathlib import Path
@@ -36,7 +37,10 @@ from crater.campaign import load_campaign  # noqa: E402
 from crater.daemon import LocalDaemon, find_binary  # noqa: E402
 
 MODES = ["EROSION_OFF", "EROSION_DELETE", "EROSION_TO_SPH"]
-STEP_FLOOR = 0.05  # numerics.minStepFraction of the Figure 13 sweep
+# numerics.minStepFraction of the Figure 13 sweep. QUICK: at 2 mm the 1400 m/s no-erosion step falls
+# to 0.19 of the first and every erosion run keeps 0.44 or more, so 0.3 stops that one point and the
+# smoke test goes through the stopped-point path too.
+STEP_FLOOR = {False: 0.05, True: 0.3}
 LABEL = {"EROSION_OFF": "no erosion", "EROSION_DELETE": "erosion (deletion)", "EROSION_TO_SPH": "erosion into SPH"}
 COLOUR = {"EROSION_OFF": "tab:blue", "EROSION_DELETE": "tab:red", "EROSION_TO_SPH": "tab:green"}
 
@@ -49,7 +53,7 @@ def studies(quick):
     # and a run takes hours (README, "Penetration depth against impact velocity"): such a point
     # stops once its step is a twentieth of the first, as LS-DYNA's DTMIN would, and its depth so
     # far is a lower bound. The erosion modes keep a fifth of the first step or more.
-    sweep_base = {**penetration, "numerics": {**penetration["numerics"], "minStepFraction": STEP_FLOOR}}
+    sweep_base = {**penetration, "numerics": {**penetration["numerics"], "minStepFraction": STEP_FLOOR[quick]}}
     return {
         "figure4": {"name": "figure4", "base": {"rigidWall": {"impactVelocity": 150}, "numerics": {"endTime": 6e-4}},
                     "sweep": {"rigidWall.erosion": MODES}},
@@ -158,8 +162,9 @@ def figure_6(out, campaigns):
     stopped = sorted(v for v, m in floor_hits if m == "EROSION_OFF")
     others = sum(m != "EROSION_OFF" for _, m in floor_hits)
     collapse = (f" The paper's reason, crushed elements shrinking the step, shows from {stopped[0]:.0f} m/s up: "
-                f"{len(stopped)} of the no-erosion runs of Figure 13 had their step fall below {STEP_FLOOR} of "
-                f"the first and were stopped, against {others} with erosion." if stopped else "")
+                f"{len(stopped)} no-erosion point{'s' if len(stopped) != 1 else ''} of Figure 13 stopped with the "
+                f"step below {next(iter(floor_hits.values()))[1]:g} of the first, against {others} with erosion."
+                if stopped else "")
     return ["## Figure 6: cost by mode (500 m/s)", "", f"![]({image})", ""] + table_lines(
         ["mode", "wall time (s)", "simulated (µs)", "wall per µs (s)", "cycles", "grind (µs per element-cycle)"],
         rows) + [
@@ -181,7 +186,7 @@ def figure_13(out, campaigns):
         depth = {row[mode_column]: row["max_penetration_depth"] for _, row in at.iterrows()}
         lower, upper = forrestal.band(float(velocity))
         cells = [f"{1e3 * depth[m]:.2f}" if m in depth else
-                 f"≥ {1e3 * stopped[(velocity, m)]:.2f} (stopped: step below {STEP_FLOOR} of the first)"
+                 f"≥ {1e3 * stopped[(velocity, m)][0]:.2f} (stopped: step below {stopped[(velocity, m)][1]:g} of the first)"
                  if (velocity, m) in stopped else "" for m in MODES]
         rows.append([f"{velocity:.0f}"] + cells + [f"{1e3 * lower:.2f}–{1e3 * upper:.2f}"]
                     + [f"{depth[m] / lower:.2f}" if m in depth else "" for m in MODES])
@@ -207,13 +212,16 @@ def figure_13(out, campaigns):
 
 
 def stopped_by_step_floor(directory, velocity_column, mode_column):
-    """{(velocity, mode): depth when it stopped} of the points the step floor ended (a lower bound)."""
+    """{(velocity, mode): (depth when it stopped, the floor as a fraction of the first step)} of the
+    points the step floor ended; the depth is a lower bound. Read from the failure message."""
     stopped = {}
     for point in crater.campaign.read_record(directory)["points"]:
-        if point.get("state") != "POINT_FAILED" or "below the floor" not in point.get("message", ""):
+        floor = re.search(r"below the floor .* \(([0-9.eE+-]+) of the first step\)", point.get("message", ""))
+        if point.get("state") != "POINT_FAILED" or not floor:
             continue
         params = point.get("params", {})
-        stopped[(float(params[velocity_column]), params[mode_column])] = point.get("depth", 0.0)
+        stopped[(float(params[velocity_column]), params[mode_column])] = (point.get("depth", 0.0),
+                                                                          float(floor.group(1)))
     return stopped
 
 
