@@ -49,12 +49,13 @@ def problems(out: Path):
 
 def depth_table_gaps(rows):
     """Figure 13's table: every velocity has a depth for each of the three modes, finished or, for a
-    point the step floor stopped, its lower bound ("≥ ... (stopped ...)")."""
+    point the step floor stopped, or one through the cube or still moving at the end, its lower
+    bound ("≥ ... (stopped / perforated / still at ...)")."""
     gaps = []
     for row in rows[2:]:  # after the header and the alignment row
         cells = [cell.strip() for cell in row.strip().strip("|").split("|")]
         for mode, cell in zip(("off", "delete", "SPH"), cells[1:4]):
-            if not cell or (cell.startswith("≥") and "stopped" not in cell):
+            if not cell or (cell.startswith("≥") and not any(w in cell for w in ("stopped", "perforated", "still"))):
                 gaps.append(f"Figure 13 has no {mode} depth at {cells[0]} m/s")
     return gaps
 

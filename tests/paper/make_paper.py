@@ -184,8 +184,9 @@ def figure_13(out, campaigns):
     for velocity in sorted(set(done[velocity_column].unique()) | {v for v, _ in stopped}):
         at = done[done[velocity_column] == velocity]
         depth = {row[mode_column]: row["max_penetration_depth"] for _, row in at.iterrows()}
+        ending = {row[mode_column]: depth_qualifier(row) for _, row in at.iterrows()}
         lower, upper = forrestal.band(float(velocity))
-        cells = [f"{1e3 * depth[m]:.2f}" if m in depth else
+        cells = [f"{ending[m][0]}{1e3 * depth[m]:.2f}{ending[m][1]}" if m in depth else
                  f"≥ {1e3 * stopped[(velocity, m)][0]:.2f} (stopped: step below {stopped[(velocity, m)][1]:g} of the first)"
                  if (velocity, m) in stopped else "" for m in MODES]
         rows.append([f"{velocity:.0f}"] + cells + [f"{1e3 * lower:.2f}–{1e3 * upper:.2f}"]
@@ -209,6 +210,17 @@ def figure_13(out, campaigns):
         f"{ratios['EROSION_TO_SPH'].min():.2f}–{ratios['EROSION_TO_SPH'].max():.2f} (SPH) of the band's lower edge "
         "(README, \"Penetration depth against impact velocity\": Table 1 concrete resists a cavity 40–50% more "
         "than Forrestal's fit).", ""]
+
+
+def depth_qualifier(row):
+    """(prefix, suffix) of a finished point's depth: a point through the cube or still moving at the
+    end time went deeper than its depth says."""
+    speed = row.get("residual_velocity", 0.0)
+    if row.get("end_reason") == "perforation":
+        return "≥ ", f" (perforated, {speed:.0f} m/s)"
+    if row.get("end_reason") == "end_time" and speed > 0.01 * row["penetration.impactVelocity"]:
+        return "≥ ", f" (still at {speed:.0f} m/s at the end time)"
+    return "", ""
 
 
 def stopped_by_step_floor(directory, velocity_column, mode_column):
