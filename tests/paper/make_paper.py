@@ -49,10 +49,11 @@ def studies(quick):
     """The campaigns, by figure. QUICK: a 2 mm impact zone and three velocities."""
     velocities = [300, 800, 1400] if quick else list(range(300, 1401, 100))
     penetration = {"penetration": {}, "numerics": {"elementSize": 0.002 if quick else 7.5e-4}}
-    # Without erosion the crushed elements under the nose cut the step 100-fold from 1100 m/s up
-    # and a run takes hours (README, "Penetration depth against impact velocity"): such a point
-    # stops once its step is a twentieth of the first, as LS-DYNA's DTMIN would, and its depth so
-    # far is a lower bound. The erosion modes keep a fifth of the first step or more.
+    # Without erosion the crushed elements under the nose cut the step up to 100-fold from about
+    # 1000 m/s up and a run takes hours (README, "Penetration depth against impact velocity"): such
+    # a point stops once its step is a twentieth of the first, as LS-DYNA's DTMIN would, and its
+    # depth so far is a lower bound. At the default mesh no erosion run came near it (the smallest
+    # sampled step: 0.10 of the first with deletion, 0.16 with SPH).
     sweep_base = {**penetration, "numerics": {**penetration["numerics"], "minStepFraction": STEP_FLOOR[quick]}}
     return {
         "figure4": {"name": "figure4", "base": {"rigidWall": {"impactVelocity": 150}, "numerics": {"endTime": 6e-4}},
