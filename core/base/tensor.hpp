@@ -21,7 +21,8 @@ inline void rotate_stress(double* s, const double* w, double dt) {
 // L·scale → D = sym, W = skew (w_xy, w_yz, w_zx): the one split of a
 // velocity gradient, for elements (scale 1/V of a volume integral) and
 // particles (scale 1).
-inline void split_velocity_gradient(const double (&l)[3][3], double scale, double* d, double* w) {
+template <class T>  // double, or Lanes (base/lanes.hpp)
+inline void split_velocity_gradient(const T (&l)[3][3], T scale, T* d, T* w) {
   d[0] = l[0][0] * scale;
   d[1] = l[1][1] * scale;
   d[2] = l[2][2] * scale;

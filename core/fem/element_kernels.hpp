@@ -9,14 +9,23 @@
 //   calc_stable_dt_for_elems         the element step with the bulk-viscosity Q
 //   calc_stress_force_for_elems      corner forces −(σ − q 1)·B_I at the end-of-step geometry
 //   calc_hourglass_for_elems<Form>   Flanagan–Belytschko control, one loop per form
-//                                    (ViscousHourglass, StiffnessHourglass)
+//                                    (ViscousHourglass, StiffnessHourglass, PhysicalHourglass)
+//   calc_stress_and_viscous_hourglass_for_elems
+//                                    the last two fused for the default viscous form
+// The kinematics and the viscous hourglass control, most of the pass's
+// arithmetic, run over batches of kLanes consecutive elements (SIMD across
+// elements, base/lanes.hpp) with the same helpers, templated on the value
+// type, that the element-by-element kernels call with double: each lane
+// computes exactly the scalar result.
 // What one kernel hands the next per element lives in ElementScratch,
 // allocated once. The pass that strings them together, and swaps in the
 // selectively reduced element's kernels, is fem/element_pass.hpp.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "base/tensor.hpp"
@@ -34,22 +43,27 @@ struct ElementPassResult {
 
 namespace element_detail {
 
-struct Kinematics {
-  double d[6];  // rate of deformation, 1/s
-  double w[3];  // spin (w_xy, w_yz, w_zx), 1/s
+// T = double for one element, Lanes for a batch (base/lanes.hpp); likewise
+// for every helper templated on T below.
+template <class T>
+struct KinematicsOf {
+  T d[6];  // rate of deformation, 1/s
+  T w[3];  // spin (w_xy, w_yz, w_zx), 1/s
 };
 
-inline Kinematics velocity_gradient(const HexGradient& g, double volume, const double* vx,
-                                    const double* vy, const double* vz) {
-  double l[3][3] = {};
+template <class T>
+inline KinematicsOf<T> velocity_gradient(const HexGradientOf<T>& g, T volume, const T* vx, const T* vy,
+                                         const T* vz) {
+  T l[3][3] = {};
   for (int i = 0; i < 8; ++i) {
-    const double v[3] = {vx[i], vy[i], vz[i]};
-    const double b[3] = {g.bx[i], g.by[i], g.bz[i]};
+    const T v[3] = {vx[i], vy[i], vz[i]};
+    const T b[3] = {g.bx[i], g.by[i], g.bz[i]};
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) l[r][c] += v[r] * b[c];
   }
-  Kinematics k;
-  split_velocity_gradient(l, 1.0 / volume, k.d, k.w);
+  KinematicsOf<T> k;
+  const T scale = 1.0 / volume;
+  split_velocity_gradient(l, scale, k.d, k.w);
   return k;
 }
 
@@ -63,19 +77,30 @@ inline Kinematics velocity_gradient(const HexGradient& g, double volume, const d
 // at the element's own step h/c: inside the limit. On a folded element |γ_a| grows
 // without bound: a crushed element under the nose of an EROSION_OFF shot
 // at 1000 m/s (h = 1 mm) made λ Δt > 2 and blew up.
-inline double hourglass_gram_bound(const double (&gamma)[4][8]) {
-  double gram[4][4];
+template <class T>
+inline T hourglass_gram_bound(const T (&gamma)[4][8]) {
+  T gram[4][4];
   for (int a = 0; a < 4; ++a)
     for (int b = a; b < 4; ++b) {
-      double dot = 0.0;
+      T dot{};
       for (int i = 0; i < 8; ++i) dot += gamma[a][i] * gamma[b][i];
       gram[a][b] = gram[b][a] = dot;
     }
-  double largest = 0.0;
+  T largest{};
   for (int a = 0; a < 4; ++a)
-    largest = std::max(largest, std::abs(gram[a][0]) + std::abs(gram[a][1]) + std::abs(gram[a][2]) +
-                                    std::abs(gram[a][3]));
+    largest = lane_max(largest, lane_abs(gram[a][0]) + lane_abs(gram[a][1]) + lane_abs(gram[a][2]) +
+                                    lane_abs(gram[a][3]));
   return largest;
+}
+
+// The viscosity FB's c_hg = QH ρ c V^(2/3)/4 gives, and its cap at the
+// forward-Euler limit λ Δt = 2 of the element's own step (see above).
+inline double capped_hourglass_viscosity(double viscous, double largest, double mass, double stable_dt) {
+  return largest > 0.0 ? std::min(viscous, 2.0 * (mass / 8.0) / (largest * stable_dt)) : viscous;
+}
+inline Lanes capped_hourglass_viscosity(Lanes viscous, Lanes largest, Lanes mass, Lanes stable_dt) {
+  for (int l = 0; l < kLanes; ++l) viscous[l] = capped_hourglass_viscosity(viscous[l], largest[l], mass[l], stable_dt[l]);
+  return viscous;
 }
 
 }  // namespace element_detail
@@ -92,12 +117,13 @@ struct ElementScratch {
   // Only with a nonlocal damage (fem/nonlocal_damage.hpp), else empty: each
   // element's D at the start of the step, its local ΔD and its rate factor.
   std::vector<double> damage_before, damage_increment, rate_factor;
-  // B_I = ∂V/∂x_I of the current geometry, 24 per element (bx[8] by[8] bz[8]):
-  // kept from the kinematics rather than computed again by the force kernels.
-  std::vector<HexGradient> gradient;
+  // B_I = ∂V/∂x_I of the current geometry, kept from the kinematics rather
+  // than computed again by the force kernels: per batch of kLanes elements
+  // (batch k holds elements k kLanes + lane), as the batched kernels use it.
+  std::vector<HexGradientOf<Lanes>> gradient;
   explicit ElementScratch(std::size_t count = 0) { resize(count); }
   void resize(std::size_t count) {
-    gradient.resize(count);
+    gradient.resize((count + kLanes - 1) / kLanes);
     for (auto* v : {&volume_mid, &length, &stress_power, &q, &q_rate}) v->assign(count, 0.0);
     for (auto& v : strain_rate) v.assign(count, 0.0);
     for (auto& v : spin) v.assign(count, 0.0);
@@ -107,6 +133,18 @@ struct ElementScratch {
     for (auto* v : {&damage_before, &damage_increment, &rate_factor}) v->assign(count, 0.0);
   }
   bool keeps_damage_increments() const { return !damage_increment.empty(); }
+  // One element's B_I, for the kernels that run element by element.
+  HexGradient element_gradient(long e) const {
+    const HexGradientOf<Lanes>& batch = gradient[static_cast<std::size_t>(e / kLanes)];
+    const int l = static_cast<int>(e % kLanes);
+    HexGradient g;
+    for (int i = 0; i < 8; ++i) {
+      g.bx[i] = batch.bx[i][l];
+      g.by[i] = batch.by[i][l];
+      g.bz[i] = batch.bz[i][l];
+    }
+    return g;
+  }
 };
 
 namespace element_detail {
@@ -124,12 +162,25 @@ inline void gather_velocities(const NodeArrays& nd, const int* conn, double* vx,
   }
 }
 
-// An element's corners now (x_{n+1}), at the mid-step (x_{n+1} − ½Δt v) and
-// their velocities v_{n+1/2}.
-inline void gather_step_geometry(const NodeArrays& nd, const int* conn, double dt, HexCoordinates& now,
-                                 HexCoordinates& mid, double* vx, double* vy, double* vz) {
-  gather_coordinates(nd, conn, now);
-  gather_velocities(nd, conn, vx, vy, vz);
+// Lane l of a batch: the corners (x_{n+1}) and velocities (v_{n+1/2}) of
+// the element with connectivity conn.
+inline void gather_lane(const NodeArrays& nd, const int* conn, int l, HexCoordinatesOf<Lanes>& now, Lanes* vx,
+                        Lanes* vy, Lanes* vz) {
+  for (int i = 0; i < 8; ++i) {
+    const int n = conn[i];
+    now.x[i][l] = nd.x[n];
+    now.y[i][l] = nd.y[n];
+    now.z[i][l] = nd.z[n];
+    vx[i][l] = nd.vx[n];
+    vy[i][l] = nd.vy[n];
+    vz[i][l] = nd.vz[n];
+  }
+}
+
+// The corners at the mid-step, x_{n+1} − ½Δt v_{n+1/2}.
+template <class T>
+inline void mid_step_corners(const HexCoordinatesOf<T>& now, const T* vx, const T* vy, const T* vz, double dt,
+                             HexCoordinatesOf<T>& mid) {
   for (int i = 0; i < 8; ++i) {
     mid.x[i] = now.x[i] - 0.5 * dt * vx[i];
     mid.y[i] = now.y[i] - 0.5 * dt * vy[i];
@@ -137,13 +188,74 @@ inline void gather_step_geometry(const NodeArrays& nd, const int* conn, double d
   }
 }
 
+// An element's corners now (x_{n+1}), at the mid-step and their velocities v_{n+1/2}.
+inline void gather_step_geometry(const NodeArrays& nd, const int* conn, double dt, HexCoordinates& now,
+                                 HexCoordinates& mid, double* vx, double* vy, double* vz) {
+  gather_coordinates(nd, conn, now);
+  gather_velocities(nd, conn, vx, vy, vz);
+  mid_step_corners(now, vx, vy, vz, dt, mid);
+}
+
+// Batch k holds elements k kLanes … k kLanes + kLanes − 1, whichever part
+// they belong to (so that a batch's scratch never straddles two kernels'
+// batchings). A kernel over the part [first, last) visits the batches that
+// overlap it and uses the lanes inside the part that its test accepts; the
+// other lanes compute a copy of a used element (`source`), never stored.
+struct LaneBatch {
+  long index = 0, e0 = 0;
+  bool use[kLanes] = {};
+  long source[kLanes] = {};
+  bool any = false, every = false;
+};
+inline long first_batch(long first) { return first / kLanes; }
+inline long end_batch(long last) { return (last + kLanes - 1) / kLanes; }
+template <class Used>
+inline LaneBatch lane_batch(long index, long first, long last, Used used) {
+  LaneBatch b;
+  b.index = index;
+  b.e0 = index * kLanes;
+  long fallback = -1;
+  b.every = true;
+  for (int l = 0; l < kLanes; ++l) {
+    const long e = b.e0 + l;
+    b.use[l] = e >= first && e < last && used(e);
+    b.every = b.every && b.use[l];
+    if (b.use[l] && fallback < 0) fallback = e;
+  }
+  b.any = fallback >= 0;
+  for (int l = 0; l < kLanes; ++l) b.source[l] = b.use[l] ? b.e0 + l : fallback;
+  return b;
+}
+
+// Per-element values (el.volume, s.q, ...) of a batch's lanes: one
+// contiguous load when every lane is used.
+inline Lanes load_lanes(const std::vector<double>& values, const LaneBatch& b) {
+  Lanes v;
+  if (b.every) {
+    std::memcpy(&v, &values[static_cast<std::size_t>(b.e0)], sizeof v);
+  } else {
+    for (int l = 0; l < kLanes; ++l) v[l] = values[static_cast<std::size_t>(b.source[l])];
+  }
+  return v;
+}
+// Writes the used lanes only.
+inline void store_lanes(std::vector<double>& values, const LaneBatch& b, Lanes v) {
+  if (b.every) {
+    std::memcpy(&values[static_cast<std::size_t>(b.e0)], &v, sizeof v);
+    return;
+  }
+  for (int l = 0; l < kLanes; ++l)
+    if (b.use[l]) values[static_cast<std::size_t>(b.e0 + l)] = v[l];
+}
+
 // The hourglass shape vectors γ_a = h_a − (h_a·x) b/V of the current geometry.
-inline void hourglass_shapes(const HexCoordinates& now, const HexGradient& grad, double volume,
-                             double (&gamma)[4][8]) {
-  const double inv_volume = 1.0 / volume;
+template <class T>
+inline void hourglass_shapes(const HexCoordinatesOf<T>& now, const HexGradientOf<T>& grad, T volume,
+                             T (&gamma)[4][8]) {
+  const T inv_volume = 1.0 / volume;
   for (int a = 0; a < 4; ++a) {
     const double* h = kHourglassBase[a];
-    double hx = 0.0, hy = 0.0, hz = 0.0;
+    T hx{}, hy{}, hz{};
     for (int i = 0; i < 8; ++i) {
       hx += h[i] * now.x[i];
       hy += h[i] * now.y[i];
@@ -155,10 +267,10 @@ inline void hourglass_shapes(const HexCoordinates& now, const HexGradient& grad,
 }
 
 // Projections q_a = v·γ_a of the velocity on the four hourglass shapes.
-inline void hourglass_rates(const double (&gamma)[4][8], const double* vx, const double* vy, const double* vz,
-                            double (&q)[4][3]) {
+template <class T>
+inline void hourglass_rates(const T (&gamma)[4][8], const T* vx, const T* vy, const T* vz, T (&q)[4][3]) {
   for (int a = 0; a < 4; ++a) {
-    q[a][0] = q[a][1] = q[a][2] = 0.0;
+    q[a][0] = q[a][1] = q[a][2] = T{};
     for (int i = 0; i < 8; ++i) {
       q[a][0] += vx[i] * gamma[a][i];
       q[a][1] += vy[i] * gamma[a][i];
@@ -170,15 +282,10 @@ inline void hourglass_rates(const double (&gamma)[4][8], const double* vx, const
 // Adds the generalized hourglass forces g_a along γ_a to an element's corner
 // forces; returns the power they absorb over this step, with the force the
 // form books its work with (`work_force`).
-inline double add_hourglass_forces(ElementArrays& el, long e, const double (&gamma)[4][8], const double (&q)[4][3],
-                                   const double (&g)[4][3], const double (&work_force)[4][3]) {
-  double fx[8], fy[8], fz[8];
-  for (int i = 0; i < 8; ++i) {
-    fx[i] = el.corner_fx[8 * e + i];
-    fy[i] = el.corner_fy[8 * e + i];
-    fz[i] = el.corner_fz[8 * e + i];
-  }
-  double power = 0.0;
+template <class T>
+inline T accumulate_hourglass_forces(const T (&gamma)[4][8], const T (&q)[4][3], const T (&g)[4][3],
+                                     const T (&work_force)[4][3], T* fx, T* fy, T* fz) {
+  T power{};
   for (int a = 0; a < 4; ++a) {
     for (int i = 0; i < 8; ++i) {
       fx[i] += g[a][0] * gamma[a][i];
@@ -187,6 +294,17 @@ inline double add_hourglass_forces(ElementArrays& el, long e, const double (&gam
     }
     power -= work_force[a][0] * q[a][0] + work_force[a][1] * q[a][1] + work_force[a][2] * q[a][2];
   }
+  return power;
+}
+inline double add_hourglass_forces(ElementArrays& el, long e, const double (&gamma)[4][8], const double (&q)[4][3],
+                                   const double (&g)[4][3], const double (&work_force)[4][3]) {
+  double fx[8], fy[8], fz[8];
+  for (int i = 0; i < 8; ++i) {
+    fx[i] = el.corner_fx[8 * e + i];
+    fy[i] = el.corner_fy[8 * e + i];
+    fz[i] = el.corner_fz[8 * e + i];
+  }
+  const double power = accumulate_hourglass_forces(gamma, q, g, work_force, fx, fy, fz);
   for (int i = 0; i < 8; ++i) {
     el.corner_fx[8 * e + i] = fx[i];
     el.corner_fy[8 * e + i] = fy[i];
@@ -202,7 +320,7 @@ inline void gather_hourglass_state(const NodeArrays& nd, const ElementArrays& el
   const int* conn = &el.connectivity[8 * e];
   gather_coordinates(nd, conn, now);
   gather_velocities(nd, conn, vx, vy, vz);
-  hourglass_shapes(now, s.gradient[e], el.volume[e], gamma);
+  hourglass_shapes(now, s.element_gradient(e), el.volume[e], gamma);
 }
 
 }  // namespace element_detail
@@ -217,32 +335,53 @@ inline long calc_kinematics_for_elems(Domain& domain, const Part& part, double d
   const NodeArrays& nd = domain.nodes;
   const long first = static_cast<long>(part.first_element), last = static_cast<long>(part.last_element);
   long first_bad = std::numeric_limits<long>::max();
+  // kLanes elements at a time: the geometry is the same arithmetic on each.
 #pragma omp parallel for schedule(static) reduction(min : first_bad) if (last - first > kParallelThreshold)
-  for (long e = first; e < last; ++e) {
-    s.sound[e] = 0;
-    if (!el.alive[e]) continue;
-    HexCoordinates now, mid;
-    double vx[8], vy[8], vz[8];
-    gather_step_geometry(nd, &el.connectivity[8 * e], dt, now, mid, vx, vy, vz);
-    HexGradient grad_mid, grad;
+  for (long k = first_batch(first); k < end_batch(last); ++k) {
+    LaneBatch b = lane_batch(k, first, last, [&](long e) { return el.alive[e] != 0; });
+    for (int l = 0; l < kLanes; ++l)
+      if (b.e0 + l >= first && b.e0 + l < last) s.sound[b.e0 + l] = 0;
+    if (!b.any) continue;
+    HexCoordinatesOf<Lanes> now, mid;
+    Lanes vx[8], vy[8], vz[8];
+    for (int l = 0; l < kLanes; ++l) gather_lane(nd, &el.connectivity[8 * b.source[l]], l, now, vx, vy, vz);
+    mid_step_corners(now, vx, vy, vz, dt, mid);
+    HexGradientOf<Lanes> grad_mid, grad;
     hex_volume_gradient(mid, grad_mid);
     hex_volume_gradient(now, grad);
-    const double volume_mid = hex_volume(mid, grad_mid);
-    const double volume = hex_volume(now, grad);
-    if (!(volume > 0.0) || !(volume_mid > 0.0)) {
+    const Lanes volume_mid = hex_volume(mid, grad_mid);
+    const Lanes volume = hex_volume(now, grad);
+    // An element whose volume is not positive at either geometry leaves the pass.
+    for (int l = 0; l < kLanes; ++l) {
+      if (!b.use[l]) continue;
+      const double now_volume = volume[l], mid_volume = volume_mid[l];
+      if (now_volume > 0.0 && mid_volume > 0.0) continue;
+      const long e = b.e0 + l;
       first_bad = std::min(first_bad, e);
       el.stable_dt[e] = 0.0;
-      el.volume[e] = std::min(volume, volume_mid);  // the offending value, for the message
-      continue;
+      el.volume[e] = std::min(now_volume, mid_volume);  // the offending value, for the message
+      b.use[l] = b.every = false;
     }
-    const Kinematics kin = velocity_gradient(grad_mid, volume_mid, vx, vy, vz);
-    s.gradient[e] = grad;
-    for (int c = 0; c < 6; ++c) s.strain_rate[c][e] = kin.d[c];
-    for (int c = 0; c < 3; ++c) s.spin[c][e] = kin.w[c];
-    s.volume_mid[e] = volume_mid;
-    s.length[e] = volume / hex_largest_face_area(now);
-    el.volume[e] = volume;
-    s.sound[e] = 1;
+    const KinematicsOf<Lanes> kin = velocity_gradient(grad_mid, volume_mid, vx, vy, vz);
+    if (b.every) {
+      s.gradient[static_cast<std::size_t>(k)] = grad;
+    } else {
+      HexGradientOf<Lanes>& kept = s.gradient[static_cast<std::size_t>(k)];
+      for (int l = 0; l < kLanes; ++l)
+        if (b.use[l])
+          for (int i = 0; i < 8; ++i) {
+            kept.bx[i][l] = grad.bx[i][l];
+            kept.by[i][l] = grad.by[i][l];
+            kept.bz[i][l] = grad.bz[i][l];
+          }
+    }
+    for (int c = 0; c < 6; ++c) store_lanes(s.strain_rate[c], b, kin.d[c]);
+    for (int c = 0; c < 3; ++c) store_lanes(s.spin[c], b, kin.w[c]);
+    store_lanes(s.volume_mid, b, volume_mid);
+    store_lanes(s.length, b, volume / hex_largest_face_area(now));
+    store_lanes(el.volume, b, volume);
+    for (int l = 0; l < kLanes; ++l)
+      if (b.use[l]) s.sound[b.e0 + l] = 1;
   }
   return first_bad;
 }
@@ -335,7 +474,7 @@ inline double calc_stable_dt_for_elems(Domain& domain, const Part& part, const E
 
 // Corner forces f_I = −(σ − q 1)·B_I at the current geometry.
 inline void centre_stress_force(ElementArrays& el, const ElementScratch& s, long e) {
-  const HexGradient& grad = s.gradient[e];
+  const HexGradient grad = s.element_gradient(e);
   const double q = s.q[e];
   const double sxx = el.stress[0][e] - q, syy = el.stress[1][e] - q, szz = el.stress[2][e] - q;
   const double sxy = el.stress[3][e], syz = el.stress[4][e], szx = el.stress[5][e];
@@ -356,27 +495,17 @@ inline void calc_stress_force_for_elems(Domain& domain, const Part& part, const 
 }
 
 // FB viscous form: g_a = −c_hg q_a with c_hg = QH ρ c V^(2/3)/4, capped at
-// the forward-Euler limit of a folded element (hourglass_gram_bound).
+// the forward-Euler limit of a folded element (capped_hourglass_viscosity:
+// the element's own step gives λ Δt = 2 and the global step is at most 0.9
+// of it, so λ Δt ≤ 1.8 there, which leaves every sound element's damping
+// as FB wrote it, λ Δt ≤ 1.6). Its kernel is calc_viscous_hourglass_batches,
+// over batches of elements; the other forms run one element at a time.
 // Each form sets g (the forces) and w (what their work over the step is
 // booked with): a viscous force is that of the step's rate, w = g; a stored
 // force books the mean of its old and new value, so a spring's booked work
 // is exactly its stored energy ½ k Q² (booking the new value alone adds
 // ½ k ΔQ² every step: an undamped ringing mode drifts the balance by percents).
-struct ViscousHourglass {
-  void forces(ElementArrays& el, long e, double coefficient, double, const double (&gamma)[4][8],
-              const double (&q)[4][3], double (&g)[4][3], double (&w)[4][3], const HexCoordinates&) const {
-    const double cube_root = std::cbrt(el.volume[e]);
-    double viscous = coefficient * el.density[e] * el.sound_speed[e] * cube_root * cube_root / 4.0;
-    // A folded element keeps the step: its hourglass viscosity is capped at
-    // λ Δt = 2 for its own step (the global step is at most 0.9 of it, so
-    // λ Δt ≤ 1.8 there), which leaves every sound element's damping as FB
-    // wrote it (λ Δt ≤ 1.6).
-    const double largest = element_detail::hourglass_gram_bound(gamma);
-    if (largest > 0.0) viscous = std::min(viscous, 2.0 * (el.mass[e] / 8.0) / (largest * el.stable_dt[e]));
-    for (int a = 0; a < 4; ++a)
-      for (int c = 0; c < 3; ++c) w[a][c] = g[a][c] = -viscous * q[a][c];
-  }
-};
+struct ViscousHourglass {};
 
 // FB stiffness form: the generalized forces are stored and grow by
 // −k q_a Δt with k = QH ρ c² V^(1/3)/4.
@@ -521,14 +650,96 @@ struct PhysicalHourglass {
   }
 };
 
-// Flanagan–Belytschko hourglass control of one form (a template parameter:
-// the form is fixed for the loop): the velocity's hourglass content q_a, the
-// form's generalized forces g_a along the shapes γ_a, their work. Over the
-// part's sound elements, or only those `only` marks (when given: the
-// selectively reduced elements that fell back to one point).
+namespace element_detail {
+
+// The corner forces −(σ − q 1)·B_I of a batch's lanes (centre_stress_force).
+inline void batch_stress_force(const ElementArrays& el, const ElementScratch& s, const LaneBatch& b,
+                               const HexGradientOf<Lanes>& grad, Lanes* fx, Lanes* fy, Lanes* fz) {
+  const Lanes q = load_lanes(s.q, b);
+  const Lanes sxx = load_lanes(el.stress[0], b) - q, syy = load_lanes(el.stress[1], b) - q,
+              szz = load_lanes(el.stress[2], b) - q;
+  const Lanes sxy = load_lanes(el.stress[3], b), syz = load_lanes(el.stress[4], b),
+              szx = load_lanes(el.stress[5], b);
+  for (int i = 0; i < 8; ++i) {
+    fx[i] = -(sxx * grad.bx[i] + sxy * grad.by[i] + szx * grad.bz[i]);
+    fy[i] = -(sxy * grad.bx[i] + syy * grad.by[i] + syz * grad.bz[i]);
+    fz[i] = -(szx * grad.bx[i] + syz * grad.by[i] + szz * grad.bz[i]);
+  }
+}
+
+// The corner forces a batch's lanes already hold (another kernel's).
+inline void batch_corner_forces(const ElementArrays& el, const LaneBatch& b, Lanes* fx, Lanes* fy, Lanes* fz) {
+  for (int l = 0; l < kLanes; ++l) {
+    const std::size_t at = 8 * static_cast<std::size_t>(b.source[l]);
+    for (int i = 0; i < 8; ++i) {
+      fx[i][l] = el.corner_fx[at + i];
+      fy[i][l] = el.corner_fy[at + i];
+      fz[i][l] = el.corner_fz[at + i];
+    }
+  }
+}
+
+// The viscous form over batches of kLanes elements, on top of the corner
+// forces the stress gives (kStressForce: computed here, in the same pass)
+// or that another kernel stored.
+template <bool kStressForce>
+void calc_viscous_hourglass_batches(Domain& domain, const Part& part, double dt, const ElementScratch& s,
+                                    const std::uint8_t* only) {
+  ElementArrays& el = domain.elements;
+  const NodeArrays& nd = domain.nodes;
+  const double coefficient = domain.controls.hourglass_coefficient;
+  const long first = static_cast<long>(part.first_element), last = static_cast<long>(part.last_element);
+#pragma omp parallel for schedule(static) if (last - first > kParallelThreshold)
+  for (long k = first_batch(first); k < end_batch(last); ++k) {
+    const LaneBatch b = lane_batch(k, first, last, [&](long e) { return s.sound[e] && (!only || only[e]); });
+    if (!b.any) continue;
+    const HexGradientOf<Lanes>& grad = s.gradient[static_cast<std::size_t>(k)];
+    HexCoordinatesOf<Lanes> now;
+    Lanes vx[8], vy[8], vz[8], fx[8], fy[8], fz[8];
+    for (int l = 0; l < kLanes; ++l) gather_lane(nd, &el.connectivity[8 * b.source[l]], l, now, vx, vy, vz);
+    if constexpr (kStressForce)
+      batch_stress_force(el, s, b, grad, fx, fy, fz);
+    else
+      batch_corner_forces(el, b, fx, fy, fz);
+    Lanes gamma[4][8], q[4][3], g[4][3];
+    const Lanes volume = load_lanes(el.volume, b);
+    hourglass_shapes(now, grad, volume, gamma);
+    hourglass_rates(gamma, vx, vy, vz, q);
+    const Lanes cube_root = lane_cbrt(volume);
+    Lanes viscous =
+        coefficient * load_lanes(el.density, b) * load_lanes(el.sound_speed, b) * cube_root * cube_root / 4.0;
+    viscous = capped_hourglass_viscosity(viscous, hourglass_gram_bound(gamma), load_lanes(el.mass, b),
+                                         load_lanes(el.stable_dt, b));
+    for (int a = 0; a < 4; ++a)
+      for (int c = 0; c < 3; ++c) g[a][c] = -viscous * q[a][c];
+    const Lanes power = accumulate_hourglass_forces(gamma, q, g, g, fx, fy, fz);
+    for (int l = 0; l < kLanes; ++l) {
+      if (!b.use[l]) continue;
+      const std::size_t e = static_cast<std::size_t>(b.e0 + l);
+      for (int i = 0; i < 8; ++i) {
+        el.corner_fx[8 * e + i] = fx[i][l];
+        el.corner_fy[8 * e + i] = fy[i][l];
+        el.corner_fz[8 * e + i] = fz[i][l];
+      }
+      el.hourglass_energy[e] += dt * power[l];
+    }
+  }
+}
+
+}  // namespace element_detail
+
+// The one-point element's corner forces with the viscous hourglass control
+// in one pass: calc_stress_force_for_elems then calc_hourglass_for_elems<ViscousHourglass>,
+// bit for bit, without storing the corner forces in between.
+inline void calc_stress_and_viscous_hourglass_for_elems(Domain& domain, const Part& part, double dt,
+                                                        const ElementScratch& s) {
+  element_detail::calc_viscous_hourglass_batches<true>(domain, part, dt, s, nullptr);
+}
+
+// A form with stored forces (stiffness, physical), one element at a time.
 template <class Form>
-void calc_hourglass_for_elems(Domain& domain, const Part& part, double dt, const ElementScratch& s,
-                              const Form& form = {}, const std::uint8_t* only = nullptr) {
+void calc_stored_hourglass_for_elems(Domain& domain, const Part& part, double dt, const ElementScratch& s,
+                                     const Form& form, const std::uint8_t* only) {
   using namespace element_detail;
   ElementArrays& el = domain.elements;
   const NodeArrays& nd = domain.nodes;
@@ -544,6 +755,21 @@ void calc_hourglass_for_elems(Domain& domain, const Part& part, double dt, const
     form.forces(el, e, coefficient, dt, gamma, q, g, w, now);
     el.hourglass_energy[e] += dt * add_hourglass_forces(el, e, gamma, q, g, w);
   }
+}
+
+
+// Flanagan–Belytschko hourglass control of one form (a template parameter:
+// the form is fixed for the loop): the velocity's hourglass content q_a, the
+// form's generalized forces g_a along the shapes γ_a, their work. Over the
+// part's sound elements, or only those `only` marks (when given: the
+// selectively reduced elements that fell back to one point).
+template <class Form>
+void calc_hourglass_for_elems(Domain& domain, const Part& part, double dt, const ElementScratch& s,
+                              const Form& form = {}, const std::uint8_t* only = nullptr) {
+  if constexpr (std::is_same_v<Form, ViscousHourglass>)
+    element_detail::calc_viscous_hourglass_batches<false>(domain, part, dt, s, only);
+  else
+    calc_stored_hourglass_for_elems(domain, part, dt, s, form, only);
 }
 
 }  // namespace crater

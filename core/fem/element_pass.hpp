@@ -41,8 +41,12 @@ void calc_one_point_stress_and_force(Domain& domain, const Part& part, const Mat
     if (nonlocal) calc_nonlocal_damage_for_elems(domain, material, *nonlocal, scratch);
   calc_bulk_viscosity_for_elems(domain, part, dt, scratch);
   result.min_stable_dt = calc_stable_dt_for_elems(domain, part, scratch);
-  calc_stress_force_for_elems(domain, part, scratch);
-  calc_hourglass_of_run_form(domain, part, material, dt, scratch);
+  if (domain.controls.hourglass == HourglassKind::viscous) {
+    calc_stress_and_viscous_hourglass_for_elems(domain, part, dt, scratch);  // one pass over the corner forces
+  } else {
+    calc_stress_force_for_elems(domain, part, scratch);
+    calc_hourglass_of_run_form(domain, part, material, dt, scratch);
+  }
 }
 
 template <class MaterialModel>

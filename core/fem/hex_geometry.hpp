@@ -9,28 +9,34 @@
 #include <algorithm>
 #include <cmath>
 
+#include "base/lanes.hpp"
 #include "mesh/hex_faces.hpp"
 
 namespace crater {
 
-struct HexCoordinates {
-  double x[8], y[8], z[8];
+// T = double: one element; T = Lanes: kLanes elements, lane l each (base/lanes.hpp).
+template <class T>
+struct HexCoordinatesOf {
+  T x[8], y[8], z[8];
 };
+using HexCoordinates = HexCoordinatesOf<double>;
 
-struct HexGradient {
-  double bx[8], by[8], bz[8];  // ∂V/∂x_I, m^2
+template <class T>
+struct HexGradientOf {
+  T bx[8], by[8], bz[8];  // ∂V/∂x_I, m^2
 };
+using HexGradient = HexGradientOf<double>;
 
 namespace hex_detail {
 
 // ∂V/∂x of one node from six of its neighbours' coordinates (the FB closed
 // form, 1/12 of sums of pair products); the neighbour order per node is
 // kNeighbours below.
-inline void volume_derivative(const double* x, const double* y, const double* z, const int* n,
-                              double& dx, double& dy, double& dz) {
-  const double x0 = x[n[0]], x1 = x[n[1]], x2 = x[n[2]], x3 = x[n[3]], x4 = x[n[4]], x5 = x[n[5]];
-  const double y0 = y[n[0]], y1 = y[n[1]], y2 = y[n[2]], y3 = y[n[3]], y4 = y[n[4]], y5 = y[n[5]];
-  const double z0 = z[n[0]], z1 = z[n[1]], z2 = z[n[2]], z3 = z[n[3]], z4 = z[n[4]], z5 = z[n[5]];
+template <class T>
+inline void volume_derivative(const T* x, const T* y, const T* z, const int* n, T& dx, T& dy, T& dz) {
+  const T x0 = x[n[0]], x1 = x[n[1]], x2 = x[n[2]], x3 = x[n[3]], x4 = x[n[4]], x5 = x[n[5]];
+  const T y0 = y[n[0]], y1 = y[n[1]], y2 = y[n[2]], y3 = y[n[3]], y4 = y[n[4]], y5 = y[n[5]];
+  const T z0 = z[n[0]], z1 = z[n[1]], z2 = z[n[2]], z3 = z[n[3]], z4 = z[n[4]], z5 = z[n[5]];
   constexpr double twelfth = 1.0 / 12.0;
   dx = twelfth * ((y1 + y2) * (z0 + z1) - (y0 + y1) * (z1 + z2) + (y0 + y4) * (z3 + z4) -
                   (y3 + y4) * (z0 + z4) - (y2 + y5) * (z3 + z5) + (y3 + y5) * (z2 + z5));
@@ -60,15 +66,17 @@ inline void gather_corners(const Points& points, const int* conn, HexCoordinates
   }
 }
 
-inline void hex_volume_gradient(const HexCoordinates& c, HexGradient& g) {
+template <class T>
+inline void hex_volume_gradient(const HexCoordinatesOf<T>& c, HexGradientOf<T>& g) {
   for (int i = 0; i < 8; ++i) {
     hex_detail::volume_derivative(c.x, c.y, c.z, hex_detail::kNeighbours[i], g.bx[i], g.by[i],
                                   g.bz[i]);
   }
 }
 
-inline double hex_volume(const HexCoordinates& c, const HexGradient& g) {
-  double v = 0.0;
+template <class T>
+inline T hex_volume(const HexCoordinatesOf<T>& c, const HexGradientOf<T>& g) {
+  T v{};  // +0 in every lane
   for (int i = 0; i < 8; ++i) v += c.x[i] * g.bx[i] + c.y[i] * g.by[i] + c.z[i] * g.bz[i];
   return v / 3.0;
 }
@@ -89,13 +97,14 @@ inline double mesh_volume(const Mesh& mesh) {
 }
 
 // Largest face area, from the diagonals' cross product (exact for planar faces).
-inline double hex_largest_face_area(const HexCoordinates& c) {
-  double largest = 0.0;
+template <class T>
+inline T hex_largest_face_area(const HexCoordinatesOf<T>& c) {
+  T largest{};
   for (const auto& f : kHexFaceCorners) {
     const auto [nx, ny, nz] = quad_diagonal_cross(c.x, c.y, c.z, f);
-    largest = std::max(largest, nx * nx + ny * ny + nz * nz);
+    largest = lane_max(largest, nx * nx + ny * ny + nz * nz);
   }
-  return 0.5 * std::sqrt(largest);
+  return 0.5 * lane_sqrt(largest);
 }
 
 // The four Flanagan-Belytschko hourglass base vectors (ξη, ηζ, ζξ, ξηζ).

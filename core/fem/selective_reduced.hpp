@@ -337,7 +337,7 @@ inline void calc_selective_reduced_force_for_elems(Domain& domain, const Part& p
       mean_sum += v * mean;
       volume += v;
     }
-    const HexGradient& grad = s.gradient[e];
+    const HexGradient grad = s.element_gradient(e);
     const double pressure_part = mean_sum / volume - s.q[e];
     for (int i = 0; i < 8; ++i) {
       el.corner_fx[8 * e + i] = fx[i] - pressure_part * grad.bx[i];

@@ -3,6 +3,7 @@
 // area rule for a quadrilateral face. The element's characteristic length,
 // the contact surfaces and the particle contact all read faces from here.
 #include <array>
+#include <type_traits>
 
 namespace crater {
 
@@ -22,11 +23,11 @@ inline constexpr int kHexFaceCorners[6][4] = {
 // warped one. x, y, z are indexed by the corner ids (element-local or
 // global node numbers).
 template <class Coordinates, class Index>
-inline std::array<double, 3> quad_diagonal_cross(const Coordinates& x, const Coordinates& y,
-                                                 const Coordinates& z, const Index* q) {
-  const double ax = x[q[2]] - x[q[0]], ay = y[q[2]] - y[q[0]], az = z[q[2]] - z[q[0]];
-  const double bx = x[q[3]] - x[q[1]], by = y[q[3]] - y[q[1]], bz = z[q[3]] - z[q[1]];
-  return {ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx};
+inline auto quad_diagonal_cross(const Coordinates& x, const Coordinates& y, const Coordinates& z, const Index* q) {
+  using Value = std::remove_cvref_t<decltype(x[q[0]])>;  // double, or Lanes of several quads
+  const Value ax = x[q[2]] - x[q[0]], ay = y[q[2]] - y[q[0]], az = z[q[2]] - z[q[0]];
+  const Value bx = x[q[3]] - x[q[1]], by = y[q[3]] - y[q[1]], bz = z[q[3]] - z[q[1]];
+  return std::array<Value, 3>{ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx};
 }
 
 }  // namespace crater
