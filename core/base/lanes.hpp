@@ -14,7 +14,9 @@
 
 namespace crater {
 
-#if defined(__AVX__)
+#if defined(__AVX512F__)
+inline constexpr int kLanes = 8;  // one 512-bit register
+#elif defined(__AVX__)
 inline constexpr int kLanes = 4;  // one 256-bit register
 #else
 inline constexpr int kLanes = 2;  // one SSE2 register: no wider type leaks into the ABI
