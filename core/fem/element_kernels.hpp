@@ -162,18 +162,28 @@ inline void gather_velocities(const NodeArrays& nd, const int* conn, double* vx,
   }
 }
 
-// Lane l of a batch: the corners (x_{n+1}) and velocities (v_{n+1/2}) of
-// the element with connectivity conn.
-inline void gather_lane(const NodeArrays& nd, const int* conn, int l, HexCoordinatesOf<Lanes>& now, Lanes* vx,
-                        Lanes* vy, Lanes* vz) {
+// The values of kLanes nodes as one batch, built in registers (writing the
+// lanes one by one through memory would stall on every reload).
+inline Lanes gather_nodes(const std::vector<double>& values, const int (&node)[kLanes]) {
+  Lanes v;
+  for (int l = 0; l < kLanes; ++l) v[l] = values[static_cast<std::size_t>(node[l])];
+  return v;
+}
+
+// The corners (x_{n+1}) and velocities (v_{n+1/2}) of each lane's element
+// (LaneBatch::source, below).
+template <class Batch>
+inline void gather_batch_state(const NodeArrays& nd, const std::vector<int>& connectivity, const Batch& b,
+                               HexCoordinatesOf<Lanes>& now, Lanes* vx, Lanes* vy, Lanes* vz) {
   for (int i = 0; i < 8; ++i) {
-    const int n = conn[i];
-    now.x[i][l] = nd.x[n];
-    now.y[i][l] = nd.y[n];
-    now.z[i][l] = nd.z[n];
-    vx[i][l] = nd.vx[n];
-    vy[i][l] = nd.vy[n];
-    vz[i][l] = nd.vz[n];
+    int node[kLanes];
+    for (int l = 0; l < kLanes; ++l) node[l] = connectivity[8 * static_cast<std::size_t>(b.source[l]) + i];
+    now.x[i] = gather_nodes(nd.x, node);
+    now.y[i] = gather_nodes(nd.y, node);
+    now.z[i] = gather_nodes(nd.z, node);
+    vx[i] = gather_nodes(nd.vx, node);
+    vy[i] = gather_nodes(nd.vy, node);
+    vz[i] = gather_nodes(nd.vz, node);
   }
 }
 
@@ -344,7 +354,7 @@ inline long calc_kinematics_for_elems(Domain& domain, const Part& part, double d
     if (!b.any) continue;
     HexCoordinatesOf<Lanes> now, mid;
     Lanes vx[8], vy[8], vz[8];
-    for (int l = 0; l < kLanes; ++l) gather_lane(nd, &el.connectivity[8 * b.source[l]], l, now, vx, vy, vz);
+    gather_batch_state(nd, el.connectivity, b, now, vx, vy, vz);
     mid_step_corners(now, vx, vy, vz, dt, mid);
     HexGradientOf<Lanes> grad_mid, grad;
     hex_volume_gradient(mid, grad_mid);
@@ -696,7 +706,7 @@ void calc_viscous_hourglass_batches(Domain& domain, const Part& part, double dt,
     const HexGradientOf<Lanes>& grad = s.gradient[static_cast<std::size_t>(k)];
     HexCoordinatesOf<Lanes> now;
     Lanes vx[8], vy[8], vz[8], fx[8], fy[8], fz[8];
-    for (int l = 0; l < kLanes; ++l) gather_lane(nd, &el.connectivity[8 * b.source[l]], l, now, vx, vy, vz);
+    gather_batch_state(nd, el.connectivity, b, now, vx, vy, vz);
     if constexpr (kStressForce)
       batch_stress_force(el, s, b, grad, fx, fy, fz);
     else
