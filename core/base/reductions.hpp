@@ -13,6 +13,12 @@ inline constexpr std::size_t kSumBlock = 2048;
 // costs more than a few hundred elements' work, and far more when the
 // cores are shared.
 inline constexpr long kParallelThreshold = 512;
+// Chunk of the material-update loops, dealt to the threads in turn. A
+// material update costs more where the material yields or crushes, and
+// those elements sit together (under the nose, at the wall): halves of the
+// index range (schedule(static)) left one thread the plastic half, and the
+// HJC block's two-thread speed-up at 1.74; chunks of 256 give 1.94.
+inline constexpr long kMaterialChunk = 256;
 
 template <class Term>
 double block_sum(std::size_t count, Term term, std::vector<double>& partials) {

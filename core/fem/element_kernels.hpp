@@ -435,7 +435,7 @@ void calc_material_update_for_elems(Domain& domain, const Part& part, const Mate
                                     ElementScratch& s) {
   ElementArrays& el = domain.elements;
   const long first = static_cast<long>(part.first_element), last = static_cast<long>(part.last_element);
-#pragma omp parallel for schedule(static) if (last - first > kParallelThreshold)
+#pragma omp parallel for schedule(static, kMaterialChunk) if (last - first > kParallelThreshold)
   for (long e = first; e < last; ++e) {
     if (s.sound[e]) update_element_at_centre(el, s, e, material, dt);
   }

@@ -284,7 +284,7 @@ void calc_selective_reduced_update_for_elems(Domain& domain, const Part& part, c
   ElementArrays& el = domain.elements;
   std::vector<std::uint8_t>& one_point = el.points.one_point;
   const long first = static_cast<long>(part.first_element), last = static_cast<long>(part.last_element);
-#pragma omp parallel for schedule(static) if (last - first > kParallelThreshold)
+#pragma omp parallel for schedule(static, kMaterialChunk) if (last - first > kParallelThreshold)
   for (long e = first; e < last; ++e) {
     if (!s.sound[e]) continue;
     if (!one_point[e] && !selective_detail::update_element_at_points(el, s, domain.nodes, e, material, dt))
