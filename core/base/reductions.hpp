@@ -17,7 +17,8 @@ inline constexpr long kParallelThreshold = 512;
 // material update costs more where the material yields or crushes, and
 // those elements sit together (under the nose, at the wall): halves of the
 // index range (schedule(static)) left one thread the plastic half, and the
-// HJC block's two-thread speed-up at 1.74; chunks of 256 give 1.94.
+// HJC block's two-thread speed-up at 1.74; chunks of 256 give 1.92-1.94
+// (bench_grind 60 2).
 inline constexpr long kMaterialChunk = 256;
 
 template <class Term>
