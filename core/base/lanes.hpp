@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <immintrin.h>
+
 namespace crater {
 
 #if defined(__AVX512F__)
@@ -56,7 +58,17 @@ inline Lanes lane_min(Lanes a, Lanes b) { return lanewise(a, b, [](double x, dou
 inline double lane_abs(double a) { return std::abs(a); }
 inline Lanes lane_abs(Lanes a) { return lanewise(a, [](double x) { return std::abs(x); }); }
 inline double lane_sqrt(double a) { return std::sqrt(a); }
-inline Lanes lane_sqrt(Lanes a) { return lanewise(a, [](double x) { return std::sqrt(x); }); }
+// The packed square root (correctly rounded, as std::sqrt is): lane by lane,
+// std::sqrt compiles to a scalar root and an errno check per lane.
+inline Lanes lane_sqrt(Lanes a) {
+#if defined(__AVX512F__)
+  return _mm512_sqrt_pd(a);
+#elif defined(__AVX__)
+  return _mm256_sqrt_pd(a);
+#else
+  return _mm_sqrt_pd(a);
+#endif
+}
 inline double lane_cbrt(double a) { return std::cbrt(a); }
 inline Lanes lane_cbrt(Lanes a) { return lanewise(a, [](double x) { return std::cbrt(x); }); }
 

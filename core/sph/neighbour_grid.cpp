@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
+#include "base/lanes.hpp"
 #include "base/reductions.hpp"
 
 namespace crater {
@@ -13,6 +15,13 @@ namespace crater {
 namespace {
 constexpr double kMaxCellsPerAxis = 1073741824.0;  // 2^30
 constexpr std::size_t kSearchBlock = 256;
+
+// kLanes consecutive values from an unaligned address.
+inline Lanes load_run(const double* values) {
+  Lanes v;
+  std::memcpy(&v, values, sizeof v);
+  return v;
+}
 // Up to this many points a level is tested point by point (a scan of its
 // cells visits about 25 rows, each with a square root and two floors).
 constexpr std::size_t kFewPoints = 32;
@@ -187,6 +196,19 @@ void NeighbourGrid::scan_level(const Level& level, const int* own_cell, std::siz
     const double reach = hi + h[j];
     if (ddx * ddx + ddy * ddy + ddz * ddz < factor2 * reach * reach) out.push_back(j);
   };
+  // test() over the points first … stop − 1, kLanes at a time from
+  // contiguous loads (the same comparisons, pushed in the same order).
+  auto test_run = [&](int first, int stop) {
+    int j = first;
+    for (; j + kLanes <= stop; j += kLanes) {
+      const Lanes ddx = xi - load_run(x + j), ddy = yi - load_run(y + j), ddz = zi - load_run(z + j);
+      const Lanes reach = hi + load_run(h + j);
+      const auto near = ddx * ddx + ddy * ddy + ddz * ddz < factor2 * reach * reach;
+      for (int l = 0; l < kLanes; ++l)
+        if (near[l] && static_cast<std::size_t>(j + l) != i) out.push_back(j + l);
+    }
+    for (; j < stop; ++j) test(j);
+  };
   // Only the cells that meet the sphere of the largest radius this
   // searcher can have in this level, row by row (in cell units, inflated
   // by 1e-9 so rounding never drops a candidate; the distance test decides).
@@ -243,8 +265,7 @@ void NeighbourGrid::scan_level(const Level& level, const int* own_cell, std::siz
       if (!level.hashed && span == 2) {
         // Dense grid, kind-0 searcher: the cells of a row are
         // consecutive buckets, one contiguous run of sorted points.
-        const int stop = offsets[2 * level.bucket_of(hi_x, cy, cz) + 2];
-        for (int j = offsets[2 * level.bucket_of(lo, cy, cz)]; j < stop; ++j) test(j);
+        test_run(offsets[2 * level.bucket_of(lo, cy, cz)], offsets[2 * level.bucket_of(hi_x, cy, cz) + 2]);
         continue;
       }
       for (long cx = lo; cx <= hi_x; ++cx) {

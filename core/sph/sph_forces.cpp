@@ -41,20 +41,24 @@ void calc_pair_forces(SphEntries& e, const NeighbourLists& lists,
     const std::size_t i = static_cast<std::size_t>(k);
     e.energy_rate[i] = 0.0;
     if (!e.real[i] || lists.begin(i) == lists.end(i)) continue;
-    const double vxi = e.vx[i], vyi = e.vy[i], vzi = e.vz[i];
     double si[6];
     sph_detail::gather_stress_over_rho2(e, i, si);
     double ax = 0.0, ay = 0.0, az = 0.0, power = 0.0;
-    sph_detail::for_each_pair(e, lists, i, [&](const sph_detail::Pair& q) {
-      const std::size_t j = q.j;
-      double minus_mu;
-      const double pi = sph_detail::monaghan_viscosity(e, i, q, controls, minus_mu);
-      const auto [tx, ty, tz] = sph_detail::pair_traction(si, e, q, pi);
-      const double mj = e.mass[j];
-      ax += mj * tx;
-      ay += mj * ty;
-      az += mj * tz;
-      power += mj * ((e.vx[j] - vxi) * tx + (e.vy[j] - vyi) * ty + (e.vz[j] - vzi) * tz);
+    sph_detail::for_each_pair_batch(e, lists, i, [&](const sph_detail::PairBatch& q) {
+      Lanes minus_mu;
+      const Lanes pi = sph_detail::monaghan_viscosity(e, i, q, controls, minus_mu);
+      const sph_detail::TractionLanes t = sph_detail::pair_traction(si, e, q, pi);
+      const auto [wx, wy, wz] = sph_detail::relative_velocity(e, i, q);
+      const Lanes mj = sph_detail::gather_lanes(e.mass, q.j);
+      const Lanes fx = mj * t.x, fy = mj * t.y, fz = mj * t.z;
+      const Lanes work = mj * (wx * t.x + wy * t.y + wz * t.z);
+      for (int l = 0; l < kLanes; ++l) {
+        if (!q.inside[l]) continue;
+        ax += fx[l];
+        ay += fy[l];
+        az += fz[l];
+        power += work[l];
+      }
     });
     e.energy_rate[i] = 0.5 * power;
     const std::size_t a = static_cast<std::size_t>(e.source[i]);

@@ -29,9 +29,11 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
+#include "base/lanes.hpp"
 #include "base/tensor.hpp"
 #include "materials/material_point.hpp"
 #include "base/reductions.hpp"
@@ -102,54 +104,103 @@ struct SphStateResult {
 
 namespace sph_detail {
 
-// One pair i–j inside the support 2h_ij: x_i − x_j, r², h_ij and ∇_i W_ij.
-struct Pair {
-  std::size_t j;
-  double dx, dy, dz, r2, hij, gx, gy, gz;
+// The pair loops run over kLanes neighbours of one entry at a time (SIMD
+// across neighbours, base/lanes.hpp): each lane does exactly the arithmetic
+// of one pair, and the sums take the lanes one by one in list order, so the
+// results are bitwise those of a pair-by-pair loop. A list's last batch is
+// padded with copies of its last neighbour, masked out of the sums.
+struct PairBatch {
+  int j[kLanes];           // neighbour entry per lane
+  bool inside[kLanes];     // within the support 2h_ij (and not padding)
+  Lanes dx, dy, dz, r2, hij, gx, gy, gz;  // x_i − x_j, r², h_ij, ∇_i W_ij
 };
 
-// Visits every neighbour j of entry i within 2h_ij, in list order: the one
-// pair loop of the momentum, continuity, velocity-gradient and energy sums.
+// One field of the batch's neighbours, built in registers.
+inline Lanes gather_lanes(const std::vector<double>& values, const int (&j)[kLanes]) {
+  Lanes v;
+  for (int l = 0; l < kLanes; ++l) v[l] = values[static_cast<std::size_t>(j[l])];
+  return v;
+}
+
+// sph_kernel::gradient_factor_pair on lanes: the same expressions, both
+// branches evaluated and the scalar function's choice taken per lane.
+inline Lanes gradient_factor_pair(Lanes r2, Lanes h) {
+  const Lanes r = lane_sqrt(r2);
+  const Lanes inv = 1.0 / (r * h);
+  const Lanes inverse_h = r * inv;
+  const Lanes q = r * inverse_h;
+  const Lanes h2 = inverse_h * inverse_h;
+  const Lanes norm = h2 * h2 * inverse_h * std::numbers::inv_pi;
+  const Lanes inner = norm * (-3.0 + 2.25 * q);
+  const Lanes t = 2.0 - q;
+  const Lanes outer = -0.75 * norm * t * t * (h * h * inv);
+  const Lanes at_zero = -3.0 * std::numbers::inv_pi / (h * h * h * h * h);
+  return r > 0.0 ? (q < 1.0 ? inner : outer) : at_zero;
+}
+
+// Visits the neighbours of entry i in list order, kLanes at a time.
 template <class Visit>
-inline void for_each_pair(const SphEntries& e, const NeighbourLists& lists, std::size_t i, Visit&& visit) {
+inline void for_each_pair_batch(const SphEntries& e, const NeighbourLists& lists, std::size_t i, Visit&& visit) {
   const double xi = e.x[i], yi = e.y[i], zi = e.z[i], hi = e.h[i];
-  for (int n = lists.begin(i); n < lists.end(i); ++n) {
-    const std::size_t j = static_cast<std::size_t>(lists.neighbours[n]);
-    const double dx = xi - e.x[j], dy = yi - e.y[j], dz = zi - e.z[j];
-    const double r2 = dx * dx + dy * dy + dz * dz;
-    const double hij = 0.5 * (hi + e.h[j]);
-    if (r2 >= 4.0 * hij * hij) continue;
-    const double f = sph_kernel::gradient_factor_pair(r2, hij);
-    visit(Pair{j, dx, dy, dz, r2, hij, f * dx, f * dy, f * dz});
+  const int first = lists.begin(i), last = lists.end(i);
+  for (int n = first; n < last; n += kLanes) {
+    PairBatch q;
+    for (int l = 0; l < kLanes; ++l) q.j[l] = lists.neighbours[std::min(n + l, last - 1)];
+    q.dx = xi - gather_lanes(e.x, q.j);
+    q.dy = yi - gather_lanes(e.y, q.j);
+    q.dz = zi - gather_lanes(e.z, q.j);
+    q.r2 = q.dx * q.dx + q.dy * q.dy + q.dz * q.dz;
+    q.hij = 0.5 * (hi + gather_lanes(e.h, q.j));
+    bool any = false;
+    for (int l = 0; l < kLanes; ++l) {
+      q.inside[l] = n + l < last && !(q.r2[l] >= 4.0 * q.hij[l] * q.hij[l]);
+      any = any || q.inside[l];
+    }
+    if (!any) continue;
+    const Lanes f = gradient_factor_pair(q.r2, q.hij);
+    q.gx = f * q.dx;
+    q.gy = f * q.dy;
+    q.gz = f * q.dz;
+    visit(q);
   }
+}
+
+// The neighbours' velocities v_j − v_i.
+struct RelativeVelocity {
+  Lanes wx, wy, wz;
+};
+inline RelativeVelocity relative_velocity(const SphEntries& e, std::size_t i, const PairBatch& q) {
+  return {gather_lanes(e.vx, q.j) - e.vx[i], gather_lanes(e.vy, q.j) - e.vy[i], gather_lanes(e.vz, q.j) - e.vz[i]};
 }
 
 // Monaghan's Π_ij, zero unless the pair approaches (v_ij·x_ij < 0);
 // minus_mu gets −μ_ij ≥ 0 then (0 otherwise), for the step's signal speed.
-inline double monaghan_viscosity(const SphEntries& e, std::size_t i, const Pair& q,
-                                 const SphControls& controls, double& minus_mu) {
-  const std::size_t j = q.j;
-  const double approach = (e.vx[i] - e.vx[j]) * q.dx + (e.vy[i] - e.vy[j]) * q.dy + (e.vz[i] - e.vz[j]) * q.dz;
-  minus_mu = 0.0;
-  if (!(approach < 0.0)) return 0.0;
-  const double mu = q.hij * approach / (q.r2 + controls.epsilon * q.hij * q.hij);
-  minus_mu = -mu;
-  return 2.0 * (-controls.alpha * 0.5 * (e.sound_speed[i] + e.sound_speed[j]) * mu + controls.beta * mu * mu) /
-         (e.density[i] + e.density[j]);
+// v_ij·x_ij is formed as the scalar form did, (v_i − v_j)·x_ij.
+inline Lanes monaghan_viscosity(const SphEntries& e, std::size_t i, const PairBatch& q,
+                                const SphControls& controls, Lanes& minus_mu) {
+  const Lanes approach = (e.vx[i] - gather_lanes(e.vx, q.j)) * q.dx + (e.vy[i] - gather_lanes(e.vy, q.j)) * q.dy +
+                         (e.vz[i] - gather_lanes(e.vz, q.j)) * q.dz;
+  const Lanes mu = q.hij * approach / (q.r2 + controls.epsilon * q.hij * q.hij);
+  const Lanes pi = 2.0 * (-controls.alpha * 0.5 * (e.sound_speed[i] + gather_lanes(e.sound_speed, q.j)) * mu +
+                          controls.beta * mu * mu) /
+                   (e.density[i] + gather_lanes(e.density, q.j));
+  const Lanes zero = lanes_of(0.0);
+  minus_mu = approach < 0.0 ? -mu : zero;
+  return approach < 0.0 ? pi : zero;
 }
 
+struct TractionLanes {
+  Lanes x, y, z;
+};
 // The pair's traction (σ_i/ρ_i² + σ_j/ρ_j² − Π_ij I)·∇_i W_ij; si is σ_i/ρ_i².
-inline std::array<double, 3> pair_traction(const double (&si)[6], const SphEntries& e, const Pair& q,
-                                           double pi) {
-  const std::size_t j = q.j;
-  const double a0 = si[0] + e.stress_over_rho2[0][j] - pi;
-  const double a1 = si[1] + e.stress_over_rho2[1][j] - pi;
-  const double a2 = si[2] + e.stress_over_rho2[2][j] - pi;
-  const double a3 = si[3] + e.stress_over_rho2[3][j];
-  const double a4 = si[4] + e.stress_over_rho2[4][j];
-  const double a5 = si[5] + e.stress_over_rho2[5][j];
-  return {a0 * q.gx + a3 * q.gy + a5 * q.gz, a3 * q.gx + a1 * q.gy + a4 * q.gz,
-          a5 * q.gx + a4 * q.gy + a2 * q.gz};
+inline TractionLanes pair_traction(const double (&si)[6], const SphEntries& e, const PairBatch& q, Lanes pi) {
+  const Lanes a0 = si[0] + gather_lanes(e.stress_over_rho2[0], q.j) - pi;
+  const Lanes a1 = si[1] + gather_lanes(e.stress_over_rho2[1], q.j) - pi;
+  const Lanes a2 = si[2] + gather_lanes(e.stress_over_rho2[2], q.j) - pi;
+  const Lanes a3 = si[3] + gather_lanes(e.stress_over_rho2[3], q.j);
+  const Lanes a4 = si[4] + gather_lanes(e.stress_over_rho2[4], q.j);
+  const Lanes a5 = si[5] + gather_lanes(e.stress_over_rho2[5], q.j);
+  return {a0 * q.gx + a3 * q.gy + a5 * q.gz, a3 * q.gx + a1 * q.gy + a4 * q.gz, a5 * q.gx + a4 * q.gy + a2 * q.gz};
 }
 
 inline void gather_stress_over_rho2(const SphEntries& e, std::size_t i, double (&si)[6]) {
@@ -168,25 +219,32 @@ template <bool kKinematics = true>
 inline PairSums sum_pairs(const SphEntries& e, const NeighbourLists& lists, std::size_t i,
                           const SphControls& controls) {
   PairSums s;
-  const double vxi = e.vx[i], vyi = e.vy[i], vzi = e.vz[i];
   double si[6];
   gather_stress_over_rho2(e, i, si);
-  for_each_pair(e, lists, i, [&](const Pair& q) {
-    const std::size_t j = q.j;
-    const double wx = e.vx[j] - vxi, wy = e.vy[j] - vyi, wz = e.vz[j] - vzi;  // v_j − v_i
-    const double mj = e.mass[j];
+  for_each_pair_batch(e, lists, i, [&](const PairBatch& q) {
+    const auto [wx, wy, wz] = relative_velocity(e, i, q);  // v_j − v_i
+    const Lanes mj = gather_lanes(e.mass, q.j);
+    Lanes minus_mu;
+    const Lanes pi = monaghan_viscosity(e, i, q, controls, minus_mu);
+    const TractionLanes a = pair_traction(si, e, q, pi);
+    const Lanes power = 0.5 * mj * (wx * a.x + wy * a.y + wz * a.z);
     if constexpr (kKinematics) {
-      const double gx = q.gx, gy = q.gy, gz = q.gz;
-      const double vj = e.volume[j];
-      s.l[0][0] += vj * wx * gx; s.l[0][1] += vj * wx * gy; s.l[0][2] += vj * wx * gz;
-      s.l[1][0] += vj * wy * gx; s.l[1][1] += vj * wy * gy; s.l[1][2] += vj * wy * gz;
-      s.l[2][0] += vj * wz * gx; s.l[2][1] += vj * wz * gy; s.l[2][2] += vj * wz * gz;
+      const Lanes vj = gather_lanes(e.volume, q.j);
+      const Lanes vwx = vj * wx, vwy = vj * wy, vwz = vj * wz;
+      const Lanes l[3][3] = {{vwx * q.gx, vwx * q.gy, vwx * q.gz},
+                             {vwy * q.gx, vwy * q.gy, vwy * q.gz},
+                             {vwz * q.gx, vwz * q.gy, vwz * q.gz}};
+      for (int k = 0; k < kLanes; ++k) {
+        if (!q.inside[k]) continue;
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) s.l[r][c] += l[r][c][k];
+        s.max_mu = std::max(s.max_mu, minus_mu[k]);
+        s.energy_rate += power[k];
+      }
+    } else {
+      for (int k = 0; k < kLanes; ++k)
+        if (q.inside[k]) s.energy_rate += power[k];
     }
-    double minus_mu;
-    const double pi = monaghan_viscosity(e, i, q, controls, minus_mu);
-    if constexpr (kKinematics) s.max_mu = std::max(s.max_mu, minus_mu);
-    const auto [ax, ay, az] = pair_traction(si, e, q, pi);
-    s.energy_rate += 0.5 * mj * (wx * ax + wy * ay + wz * az);
   });
   return s;
 }
