@@ -187,26 +187,35 @@ bool NeighbourGrid::sort(const double* x, const double* y, const double* z, cons
 
 void NeighbourGrid::scan_level(const Level& level, const int* own_cell, std::size_t i, int span,
                                const double* x, const double* y, const double* z, const double* h,
-                               const std::uint8_t* kind, double radius_factor, std::vector<int>& out) const {
+                               const std::uint8_t* kind, double radius_factor, Found& out) const {
   const double xi = x[i], yi = y[i], zi = z[i], hi = h[i];
   const double factor2 = radius_factor * radius_factor;
   auto test = [&](int j) {
     if (static_cast<std::size_t>(j) == i) return;
     const double ddx = xi - x[j], ddy = yi - y[j], ddz = zi - z[j];
     const double reach = hi + h[j];
-    if (ddx * ddx + ddy * ddy + ddz * ddz < factor2 * reach * reach) out.push_back(j);
+    if (ddx * ddx + ddy * ddy + ddz * ddz < factor2 * reach * reach) out.room(1)[out.used++] = j;
   };
   // test() over the points first … stop − 1, kLanes at a time from
   // contiguous loads (the same comparisons, pushed in the same order).
+  // Every candidate is written, and the count advanced only for the near
+  // ones: the outcome is close to a coin toss, so a branch on it would
+  // mispredict about every other time.
   auto test_run = [&](int first, int stop) {
+    if (stop <= first) return;
+    int* slots = out.room(static_cast<std::size_t>(stop - first));
+    std::size_t used = out.used;
     int j = first;
     for (; j + kLanes <= stop; j += kLanes) {
       const Lanes ddx = xi - load_run(x + j), ddy = yi - load_run(y + j), ddz = zi - load_run(z + j);
       const Lanes reach = hi + load_run(h + j);
       const auto near = ddx * ddx + ddy * ddy + ddz * ddz < factor2 * reach * reach;
-      for (int l = 0; l < kLanes; ++l)
-        if (near[l] && static_cast<std::size_t>(j + l) != i) out.push_back(j + l);
+      for (int l = 0; l < kLanes; ++l) {
+        slots[used] = j + l;
+        used += static_cast<std::size_t>((near[l] != 0) & (static_cast<std::size_t>(j + l) != i));
+      }
     }
+    out.used = used;
     for (; j < stop; ++j) test(j);
   };
   // Only the cells that meet the sphere of the largest radius this
@@ -291,13 +300,13 @@ void NeighbourGrid::find_neighbours(const double* x, const double* y, const doub
 
 #pragma omp parallel for schedule(dynamic, 4) if (static_cast<long>(count) > kParallelThreshold)
   for (long b = 0; b < block_count; ++b) {
-    std::vector<int>& out = block_lists_[b];
-    out.clear();
+    Found& out = block_lists_[b];
+    out.used = 0;
     const std::size_t first = static_cast<std::size_t>(b) * kSearchBlock;
     const std::size_t last = std::min(count, first + kSearchBlock);
     std::size_t own = 0;  // the level of sorted point i (levels are contiguous ranges)
     for (std::size_t i = first; i < last; ++i) {
-      const std::size_t before = out.size();
+      const std::size_t before = out.used;
       while (i >= levels_[own].first + levels_[own].count) ++own;
       if (searches[i]) {
         // Kind-1 searchers see only the kind-0 head of each bucket.
@@ -306,16 +315,16 @@ void NeighbourGrid::find_neighbours(const double* x, const double* y, const doub
         for (std::size_t l = 0; l < levels_.size(); ++l)
           scan_level(levels_[l], l == own ? cell : nullptr, i, span, x, y, z, h, kind, radius_factor, out);
       }
-      lists.offsets[i + 1] = static_cast<int>(out.size() - before);
+      lists.offsets[i + 1] = static_cast<int>(out.used - before);
     }
   }
   for (std::size_t i = 0; i < count; ++i) lists.offsets[i + 1] += lists.offsets[i];
   lists.neighbours.resize(static_cast<std::size_t>(lists.offsets[count]));
 #pragma omp parallel for schedule(static) if (static_cast<long>(count) > kParallelThreshold * 16)
   for (long b = 0; b < block_count; ++b) {
-    const std::vector<int>& in = block_lists_[b];
+    const Found& in = block_lists_[b];
     const int start = lists.offsets[static_cast<std::size_t>(b) * kSearchBlock];
-    std::copy(in.begin(), in.end(), lists.neighbours.begin() + start);
+    std::copy(in.slots.begin(), in.slots.begin() + static_cast<long>(in.used), lists.neighbours.begin() + start);
   }
 }
 

@@ -102,11 +102,22 @@ class NeighbourGrid {
   // of a sort; keys: the buckets' key count, 2 per bucket over all levels.
   bool build_levels(const double* x, const double* y, const double* z, const double* h, std::size_t count,
                     double h_min, double radius_factor, std::size_t& keys, std::string& message);
+  // The neighbours found by one block of searchers. The slots beyond
+  // `used` are room already allocated, so a run of candidates can be
+  // written whole and only the near ones counted (no branch per outcome).
+  struct Found {
+    std::vector<int> slots;
+    std::size_t used = 0;
+    int* room(std::size_t n) {
+      if (used + n > slots.size()) slots.resize(2 * (used + n));
+      return slots.data();
+    }
+  };
   // Appends to out the neighbours of searcher i among the points of one
   // level. own_cell: i's cell when the level is its own, else null.
   void scan_level(const Level& level, const int* own_cell, std::size_t i, int span, const double* x,
                   const double* y, const double* z, const double* h, const std::uint8_t* kind,
-                  double radius_factor, std::vector<int>& out) const;
+                  double radius_factor, Found& out) const;
 
   std::vector<Level> levels_;
   std::vector<int> cell_[3];              // per sorted point, in its level's grid
@@ -115,7 +126,7 @@ class NeighbourGrid {
   std::vector<std::uint8_t> level_of_;    // scratch, per input point
   std::vector<int> unsorted_cell_[3];     // scratch
   std::vector<int> cursor_;               // scratch, per key
-  std::vector<std::vector<int>> block_lists_;  // per block of searchers, reused
+  std::vector<Found> block_lists_;        // per block of searchers, reused
 };
 
 }  // namespace crater
