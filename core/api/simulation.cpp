@@ -165,6 +165,10 @@ ResultSummary Simulation::Impl::summary(double wall_time) const {
                 model->domain.symmetry.factor() *
                     static_cast<double>(std::count(model->domain.elements.points.one_point.begin(),
                                                    model->domain.elements.points.one_point.end(), 1))},
+               // Elements subcycled at the end (whole problem) and their ticks (fem/subcycling).
+               {"subcycled_elements", model->domain.symmetry.factor() *
+                                          static_cast<double>(model->packages.elements->subcycling().element_count())},
+               {"subcycle_ticks", static_cast<double>(model->packages.elements->subcycling().ticks())},
                {"time_elements", time_elements},
                {"time_contact", phase("contact")},
                {"time_sph_neighbours", phase("sph_neighbours")},

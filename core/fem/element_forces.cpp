@@ -27,7 +27,8 @@ void ElementForces::pass(Domain& domain, double dt) {
     if (domain.bodies[static_cast<std::size_t>(part.body)].rigid) continue;  // no element work in a rigid body
     const ElementPassResult r = std::visit(
         [&](const auto& material) {
-          return calc_stress_and_force_for_elems(domain, part, material, dt, scratch_, nonlocal_of(p));
+          return calc_stress_and_force_for_elems(domain, part, material, dt, scratch_, nonlocal_of(p),
+                                                 subcycle_ ? subcycling_.fine_mask() : nullptr);
         },
         materials_[p]);
     min_dt_ = std::min(min_dt_, r.min_stable_dt);
@@ -56,6 +57,7 @@ void ElementForces::find_nonlocal_neighbours_of_parts(const Domain& domain) {
 
 void ElementForces::initialize(State& state) {
   domain_ = &state.domain;
+  domain_mutable_ = &state.domain;
   scratch_.resize(state.domain.elements.size());
   // At the reference positions: the average is over the undeformed concrete.
   find_nonlocal_neighbours_of_parts(state.domain);
@@ -89,6 +91,44 @@ void ElementForces::initialize(State& state) {
       deformable_elements_ += static_cast<long>(part.last_element - part.first_element);
     }
   }
+  subcycle_ = state.domain.controls.subcycle_below > 0.0;
+  if (subcycle_) {
+    subcycling_.initialize(state.domain, state.domain.controls.subcycle_below, median_initial_dt());
+    subcycling_.classify(state.domain, 0.0);  // a mesh's small elements from the start
+    refresh_min_dt(state.domain);
+  }
+}
+
+double ElementForces::median_initial_dt() const {
+  const ElementArrays& el = domain_->elements;
+  std::vector<double> steps;
+  for (const Part& part : domain_->parts) {
+    if (domain_->bodies[static_cast<std::size_t>(part.body)].rigid) continue;
+    for (std::size_t e = part.first_element; e < part.last_element; ++e)
+      if (el.alive[e]) steps.push_back(el.stable_dt[e]);
+  }
+  if (steps.empty()) return 0.0;
+  auto middle = steps.begin() + static_cast<long>(steps.size() / 2);
+  std::nth_element(steps.begin(), middle, steps.end());
+  return domain_->controls.time_step_scale * *middle;
+}
+
+void ElementForces::refresh_min_dt(const Domain& domain) {
+  const ElementArrays& el = domain.elements;
+  const long count = static_cast<long>(el.size());
+  double min_dt = std::numeric_limits<double>::infinity();
+  long bad = std::numeric_limits<long>::max();
+  const bool skip = subcycle_;
+#pragma omp parallel for schedule(static) reduction(min : min_dt, bad) if (count > kParallelThreshold)
+  for (long e = 0; e < count; ++e) {
+    if (!el.alive[e]) continue;
+    if (!(el.stable_dt[e] > 0.0)) bad = std::min(bad, e);
+    if (skip && subcycling_.is_fine_element(static_cast<std::size_t>(e))) continue;  // votes within its ticks
+    min_dt = std::min(min_dt, el.stable_dt[e]);
+  }
+  min_dt_ = min_dt;
+  first_bad_ = bad;
+  removed_at_pass_ = removed_elements(domain);
 }
 
 void ElementForces::add_forces(State& state) {
@@ -96,12 +136,14 @@ void ElementForces::add_forces(State& state) {
   NodeArrays& n = state.domain.nodes;
   const ElementArrays& el = state.domain.elements;
   const long count = static_cast<long>(n.size());
+  const bool subcycled = subcycle_ && subcycling_.any();
 #pragma omp parallel for schedule(static) if (count > kParallelThreshold)
   for (long i = 0; i < count; ++i) {
     if (!n.active[i]) continue;
     double fx = n.fx[i], fy = n.fy[i], fz = n.fz[i];  // what the packages before added
     for (int k = n.element_offsets[i]; k < n.element_offsets[i + 1]; ++k) {
       const int corner = n.element_corners[k];
+      if (subcycled && subcycling_.is_fine_element(static_cast<std::size_t>(corner / 8))) continue;  // its ticks add it
       fx += el.corner_fx[corner];
       fy += el.corner_fy[corner];
       fz += el.corner_fz[corner];
@@ -113,31 +155,43 @@ void ElementForces::add_forces(State& state) {
   time_ += omp_get_wtime() - start;
 }
 
+StepFailure ElementForces::after_velocity(State& state) {
+  if (!subcycle_ || !subcycling_.any()) return {};
+  const double start = omp_get_wtime();
+  std::string message;
+  const double floor = domain_->controls.min_step_fraction * state.clock.initial_dt;
+  const bool ok = subcycling_.advance(state.domain, materials_, scratch_, state.clock.dt, floor, message);
+  time_ += omp_get_wtime() - start;
+  if (!ok) return StepFailure::because(message);
+  return {};
+}
+
 StepFailure ElementForces::after_positions(State& state) {
+  if (!subcycle_) {
+    pass(state.domain, state.clock.dt);
+    element_cycles_ += deformable_elements_;
+    return {};
+  }
+  // The regular elements see the fine nodes' mean velocity over the cycle.
+  subcycling_.use_mean_velocities(state.domain, state.clock.dt);
   pass(state.domain, state.clock.dt);
-  element_cycles_ += deformable_elements_;
+  subcycling_.restore_velocities(state.domain);
+  const double start = omp_get_wtime();
+  const long bad = subcycling_.update_at_cycle_end(state.domain, materials_, scratch_);
+  first_bad_ = std::min(first_bad_, bad);
+  element_cycles_ += deformable_elements_ - subcycling_.element_count();  // before new ones join
+  subcycling_.classify(state.domain, state.clock.dt);
+  refresh_min_dt(state.domain);
+  time_ += omp_get_wtime() - start;
   return {};
 }
 
 double ElementForces::stable_dt(State& state, StepFailure& failure) {
   const Domain& domain = state.domain;
   const ElementArrays& el = domain.elements;
-  if (removed_elements(domain) != removed_at_pass_) {
-    // Erosion removed elements after the pass: the step and the check are
-    // over what is left.
-    const long count = static_cast<long>(el.size());
-    double min_dt = std::numeric_limits<double>::infinity();
-    long bad = std::numeric_limits<long>::max();
-#pragma omp parallel for schedule(static) reduction(min : min_dt, bad) if (count > kParallelThreshold)
-    for (long e = 0; e < count; ++e) {
-      if (!el.alive[e]) continue;
-      min_dt = std::min(min_dt, el.stable_dt[e]);
-      if (!(el.stable_dt[e] > 0.0)) bad = std::min(bad, e);
-    }
-    min_dt_ = min_dt;
-    first_bad_ = bad;
-    removed_at_pass_ = removed_elements(domain);
-  }
+  // Erosion removed elements after the pass: the step and the check are
+  // over what is left.
+  if (removed_elements(domain) != removed_at_pass_) refresh_min_dt(domain);
   if (first_bad_ != std::numeric_limits<long>::max()) {
     failure = StepFailure::because("non-positive volume in " + describe_element(domain, first_bad_) +
                                    " (volume " + std::to_string(el.volume[first_bad_]) + " m^3)");
@@ -149,7 +203,10 @@ double ElementForces::stable_dt(State& state, StepFailure& failure) {
   // was 6 times softer than that of the steel body it stands for, and it
   // sank 24% deeper. With the body's own step the spring, and the step it
   // is stable at, are those of the deformable body.
-  return domain.controls.time_step_scale * std::min(min_dt_, rigid_dt_);
+  double limit = std::min(min_dt_, rigid_dt_);
+  if (subcycle_ && subcycling_.any())
+    limit = std::min(limit, ElementSubcycling::kMaxTicks * subcycling_.smallest_step(domain));
+  return domain.controls.time_step_scale * limit;
 }
 
 std::string ElementForces::describe_element(const Domain& domain, long element) {

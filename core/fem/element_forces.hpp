@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fem/element_pass.hpp"
+#include "fem/subcycling.hpp"
 #include "materials/material.hpp"
 #include "state/package.hpp"
 
@@ -20,8 +21,11 @@ class ElementForces final : public Package {
 
   std::string_view name() const override { return "elements"; }
   void initialize(State& state) override;
-  // Gathers the corner forces of the last element pass into the nodes.
+  // Gathers the corner forces of the last element pass into the nodes
+  // (a subcycled element's into its nodes' own ticks instead).
   void add_forces(State& state) override;
+  // The subcycled elements' ticks over the cycle (fem/subcycling).
+  StepFailure after_velocity(State& state) override;
   // The element pass at x_{n+1} with v_{n+1/2}.
   StepFailure after_positions(State& state) override;
   // time_step_scale × the smallest element step, a rigid body's included
@@ -33,16 +37,22 @@ class ElementForces final : public Package {
   void timers(std::vector<PhaseTime>& out) const override { out.push_back({"elements", time_}); }
 
   const std::vector<Material>& materials() const { return materials_; }
-  long element_cycles() const { return element_cycles_; }
+  // Element updates: every cycle's regular pass, plus the subcycled
+  // elements' ticks.
+  long element_cycles() const { return element_cycles_ + subcycling_.element_ticks(); }
+  const ElementSubcycling& subcycling() const { return subcycling_; }
   // "element N (part p)".
   static std::string describe_element(const Domain& domain, long element);
 
   void persist(Archive& a) override {
     a(min_dt_, first_bad_, removed_at_pass_, element_cycles_, deformable_elements_, rigid_dt_, time_);
+    if (subcycle_) subcycling_.persist(a, *domain_mutable_);
   }
 
  private:
   void pass(Domain& domain, double dt);
+  // min_dt_ and first_bad_ over the live elements that are not subcycled.
+  void refresh_min_dt(const Domain& domain);
 
   // Per part: the nonlocal damage neighbours of an HJC part when the run
   // asks for a nonlocal damage (empty lists otherwise: the damage stays local).
@@ -55,6 +65,12 @@ class ElementForces final : public Package {
   std::vector<NonlocalNeighbours> nonlocal_;
   ElementScratch scratch_;
   const Domain* domain_ = nullptr;  // for energies(), set at initialize
+  Domain* domain_mutable_ = nullptr;  // for the subcycling's restore
+  bool subcycle_ = false;
+  ElementSubcycling subcycling_;
+  // The median element step at the start (× time_step_scale), the
+  // subcycling threshold's reference.
+  double median_initial_dt() const;
   double min_dt_ = std::numeric_limits<double>::infinity();
   long first_bad_ = std::numeric_limits<long>::max();
   long removed_at_pass_ = 0;  // elements eroded when the pass ran

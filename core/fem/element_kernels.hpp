@@ -133,6 +133,16 @@ struct ElementScratch {
     for (auto* v : {&damage_before, &damage_increment, &rate_factor}) v->assign(count, 0.0);
   }
   bool keeps_damage_increments() const { return !damage_increment.empty(); }
+  // One element's B_I, kept by the kinematics of one element.
+  void set_element_gradient(long e, const HexGradient& g) {
+    HexGradientOf<Lanes>& batch = gradient[static_cast<std::size_t>(e / kLanes)];
+    const int l = static_cast<int>(e % kLanes);
+    for (int i = 0; i < 8; ++i) {
+      batch.bx[i][l] = g.bx[i];
+      batch.by[i][l] = g.by[i];
+      batch.bz[i][l] = g.bz[i];
+    }
+  }
   // One element's B_I, for the kernels that run element by element.
   HexGradient element_gradient(long e) const {
     const HexGradientOf<Lanes>& batch = gradient[static_cast<std::size_t>(e / kLanes)];
@@ -339,7 +349,9 @@ inline void gather_hourglass_state(const NodeArrays& nd, const ElementArrays& el
 // Returns the first element whose volume is non-positive (or NaN) at the
 // mid-step or current geometry; such an element is left out of the rest of
 // the pass (stable_dt 0, its volume the offending value).
-inline long calc_kinematics_for_elems(Domain& domain, const Part& part, double dt, ElementScratch& s) {
+// skip: elements left out of the pass (subcycled ones, fem/subcycling), or null.
+inline long calc_kinematics_for_elems(Domain& domain, const Part& part, double dt, ElementScratch& s,
+                                      const std::uint8_t* skip = nullptr) {
   using namespace element_detail;
   ElementArrays& el = domain.elements;
   const NodeArrays& nd = domain.nodes;
@@ -348,7 +360,7 @@ inline long calc_kinematics_for_elems(Domain& domain, const Part& part, double d
   // kLanes elements at a time: the geometry is the same arithmetic on each.
 #pragma omp parallel for schedule(static) reduction(min : first_bad) if (last - first > kParallelThreshold)
   for (long k = first_batch(first); k < end_batch(last); ++k) {
-    LaneBatch b = lane_batch(k, first, last, [&](long e) { return el.alive[e] != 0; });
+    LaneBatch b = lane_batch(k, first, last, [&](long e) { return el.alive[e] != 0 && !(skip && skip[e]); });
     for (int l = 0; l < kLanes; ++l)
       if (b.e0 + l >= first && b.e0 + l < last) s.sound[b.e0 + l] = 0;
     if (!b.any) continue;
@@ -441,6 +453,21 @@ void calc_material_update_for_elems(Domain& domain, const Part& part, const Mate
   }
 }
 
+inline void bulk_viscosity_of_element(ElementArrays& el, ElementScratch& s, long e, const FemControls& controls,
+                                      double dt) {
+  const double c = el.sound_speed[e], length = s.length[e], rho = el.density[e];
+  const double trace = s.strain_rate[0][e] + s.strain_rate[1][e] + s.strain_rate[2][e];
+  double q = 0.0, q_rate = 0.0;
+  if (trace < 0.0) {
+    q = rho * length * (controls.bulk_q1 * controls.bulk_q1 * length * trace * trace - controls.bulk_q2 * c * trace);
+    q_rate = controls.bulk_q2 * c + controls.bulk_q1 * controls.bulk_q1 * length * (-trace);
+  }
+  s.q[e] = q;
+  s.q_rate[e] = q_rate;
+  el.internal_energy[e] += dt * s.volume_mid[e] * (s.stress_power[e] - q * trace);
+  el.viscous_work[e] -= dt * s.volume_mid[e] * q * trace;
+}
+
 // q = ρ ℓ (Q1² ℓ (tr D)² − Q2 c tr D) in compression (DESIGN §3.2), added to
 // the pressure in the force only; the internal energy takes the mid-step
 // stress power and the work of q.
@@ -450,34 +477,25 @@ inline void calc_bulk_viscosity_for_elems(Domain& domain, const Part& part, doub
   const long first = static_cast<long>(part.first_element), last = static_cast<long>(part.last_element);
 #pragma omp parallel for schedule(static) if (last - first > kParallelThreshold)
   for (long e = first; e < last; ++e) {
-    if (!s.sound[e]) continue;
-    const double c = el.sound_speed[e], length = s.length[e], rho = el.density[e];
-    const double trace = s.strain_rate[0][e] + s.strain_rate[1][e] + s.strain_rate[2][e];
-    double q = 0.0, q_rate = 0.0;
-    if (trace < 0.0) {
-      q = rho * length * (controls.bulk_q1 * controls.bulk_q1 * length * trace * trace - controls.bulk_q2 * c * trace);
-      q_rate = controls.bulk_q2 * c + controls.bulk_q1 * controls.bulk_q1 * length * (-trace);
-    }
-    s.q[e] = q;
-    s.q_rate[e] = q_rate;
-    el.internal_energy[e] += dt * s.volume_mid[e] * (s.stress_power[e] - q * trace);
-    el.viscous_work[e] -= dt * s.volume_mid[e] * q * trace;
+    if (s.sound[e]) bulk_viscosity_of_element(el, s, e, controls, dt);
   }
 }
 
-// Δt_e = ℓ / (Q + √(Q² + c²)) (the LS-DYNA form with the bulk viscosity);
-// returns the smallest.
+// Δt_e = ℓ / (Q + √(Q² + c²)) (the LS-DYNA form with the bulk viscosity).
+inline double stable_dt_of_element(ElementArrays& el, const ElementScratch& s, long e) {
+  const double c = el.sound_speed[e], q_rate = s.q_rate[e];
+  el.stable_dt[e] = s.length[e] / (q_rate + std::sqrt(q_rate * q_rate + c * c));
+  return el.stable_dt[e];
+}
+
+// Δt_e of every sound element; returns the smallest.
 inline double calc_stable_dt_for_elems(Domain& domain, const Part& part, const ElementScratch& s) {
   ElementArrays& el = domain.elements;
   const long first = static_cast<long>(part.first_element), last = static_cast<long>(part.last_element);
   double min_dt = std::numeric_limits<double>::infinity();
 #pragma omp parallel for schedule(static) reduction(min : min_dt) if (last - first > kParallelThreshold)
   for (long e = first; e < last; ++e) {
-    if (!s.sound[e]) continue;
-    const double c = el.sound_speed[e], q_rate = s.q_rate[e];
-    const double stable_dt = s.length[e] / (q_rate + std::sqrt(q_rate * q_rate + c * c));
-    el.stable_dt[e] = stable_dt;
-    min_dt = std::min(min_dt, stable_dt);
+    if (s.sound[e]) min_dt = std::min(min_dt, stable_dt_of_element(el, s, e));
   }
   return min_dt;
 }
@@ -780,6 +798,55 @@ void calc_hourglass_for_elems(Domain& domain, const Part& part, double dt, const
     element_detail::calc_viscous_hourglass_batches<false>(domain, part, dt, s, only);
   else
     calc_stored_hourglass_for_elems(domain, part, dt, s, form, only);
+}
+
+// The kinematics of one element, the element-by-element twin of
+// calc_kinematics_for_elems (for the subcycled elements: fem/subcycling).
+// False, with stable_dt 0 and the offending volume, when a volume is not
+// positive; sound[e] says the same.
+inline bool calc_kinematics_of_element(Domain& domain, long e, double dt, ElementScratch& s) {
+  using namespace element_detail;
+  ElementArrays& el = domain.elements;
+  HexCoordinates now, mid;
+  double vx[8], vy[8], vz[8];
+  gather_step_geometry(domain.nodes, &el.connectivity[8 * static_cast<std::size_t>(e)], dt, now, mid, vx, vy, vz);
+  HexGradient grad_mid, grad;
+  hex_volume_gradient(mid, grad_mid);
+  hex_volume_gradient(now, grad);
+  const double volume_mid = hex_volume(mid, grad_mid), volume = hex_volume(now, grad);
+  s.sound[e] = 0;
+  if (!(volume > 0.0 && volume_mid > 0.0)) {
+    el.stable_dt[e] = 0.0;
+    el.volume[e] = std::min(volume, volume_mid);
+    return false;
+  }
+  const KinematicsOf<double> kin = velocity_gradient(grad_mid, volume_mid, vx, vy, vz);
+  s.set_element_gradient(e, grad);
+  for (int c = 0; c < 6; ++c) s.strain_rate[c][e] = kin.d[c];
+  for (int c = 0; c < 3; ++c) s.spin[c][e] = kin.w[c];
+  s.volume_mid[e] = volume_mid;
+  s.length[e] = volume / hex_largest_face_area(now);
+  el.volume[e] = volume;
+  s.sound[e] = 1;
+  return true;
+}
+
+// Stress force and viscous hourglass control of one element, the
+// element-by-element twin of calc_stress_and_viscous_hourglass_for_elems.
+inline void calc_stress_and_viscous_hourglass_of_element(Domain& domain, long e, double dt, const ElementScratch& s) {
+  using namespace element_detail;
+  ElementArrays& el = domain.elements;
+  centre_stress_force(el, s, e);
+  double vx[8], vy[8], vz[8], gamma[4][8], q[4][3], g[4][3];
+  HexCoordinates now;
+  gather_hourglass_state(domain.nodes, el, s, e, vx, vy, vz, gamma, now);
+  hourglass_rates(gamma, vx, vy, vz, q);
+  const double cube_root = std::cbrt(el.volume[e]);
+  double viscous = domain.controls.hourglass_coefficient * el.density[e] * el.sound_speed[e] * cube_root * cube_root / 4.0;
+  viscous = capped_hourglass_viscosity(viscous, hourglass_gram_bound(gamma), el.mass[e], el.stable_dt[e]);
+  for (int a = 0; a < 4; ++a)
+    for (int c = 0; c < 3; ++c) g[a][c] = -viscous * q[a][c];
+  el.hourglass_energy[e] += dt * add_hourglass_forces(el, e, gamma, q, g, g);
 }
 
 }  // namespace crater

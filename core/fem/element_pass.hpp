@@ -60,13 +60,14 @@ void calc_selective_reduced_stress_and_force(Domain& domain, const Part& part, c
 }
 
 // nonlocal: the part's nonlocal damage neighbours (HJC, one-point elements
-// only), or none for a local damage.
+// only), or none for a local damage. skip: elements the pass leaves out (the subcycled ones: fem/subcycling), or null.
 template <class MaterialModel>
 ElementPassResult calc_stress_and_force_for_elems(Domain& domain, const Part& part, const MaterialModel& material,
                                                   double dt, ElementScratch& scratch,
-                                                  const NonlocalNeighbours* nonlocal = nullptr) {
+                                                  const NonlocalNeighbours* nonlocal = nullptr,
+                                                  const std::uint8_t* skip = nullptr) {
   ElementPassResult result;
-  result.first_bad_element = calc_kinematics_for_elems(domain, part, dt, scratch);
+  result.first_bad_element = calc_kinematics_for_elems(domain, part, dt, scratch, skip);
   if (domain.controls.formulation == ElementFormulation::selective_reduced)
     calc_selective_reduced_stress_and_force(domain, part, material, dt, result, scratch);
   else

@@ -190,6 +190,8 @@ void fill_controls(FemControls& controls, const v1::Numerics& n) {
   controls.bulk_q1 = n.bulk_viscosity_q1();
   controls.bulk_q2 = n.bulk_viscosity_q2();
   controls.nonlocal_damage_length = n.nonlocal_damage_length();
+  controls.subcycle_below = n.subcycle_below();
+  controls.min_step_fraction = n.min_step_fraction();
 }
 
 void record_densities(Model& model, const std::vector<BodyMesh>& bodies) {

@@ -176,6 +176,7 @@ void fill_defaults(v1::JobSpec& spec) {
   if (!numerics.has_energy_error_limit()) numerics.set_energy_error_limit(defaults::kEnergyErrorLimit);
   if (!numerics.has_max_memory_gb()) numerics.set_max_memory_gb(defaults::kMaxMemoryGb);
   if (!numerics.has_nonlocal_damage_length()) numerics.set_nonlocal_damage_length(0.0);
+  if (!numerics.has_subcycle_below()) numerics.set_subcycle_below(0.0);
   auto& output = *spec.mutable_output();
   if (!output.has_history_interval()) output.set_history_interval(defaults::kHistoryInterval);
   if (!output.has_field_interval()) output.set_field_interval(0.0);
@@ -344,6 +345,26 @@ void validate_nonlocal_damage(const v1::Numerics& n) {
                     "allowed with ELEMENT_SELECTIVE_REDUCED: 0");
 }
 
+// 0 (off), or a fraction in (0, 1) with what the subcycled elements'
+// update supports: one-point elements, the viscous hourglass form and a
+// local damage (fem/subcycling).
+void validate_subcycling(const v1::Numerics& n) {
+  const double below = n.subcycle_below();
+  if (below == 0.0) return;
+  if (!(below > 0.0 && below < 1.0))
+    throw SpecError("numerics.subcycle_below", "must be 0 (off) or in (0, 1); got " + std::to_string(below));
+  const char* field = "numerics.subcycle_below";
+  if (n.element_formulation() == v1::ELEMENT_SELECTIVE_REDUCED)
+    throw SpecError(field, "subcycling needs one-point elements (numerics.element_formulation ELEMENT_ONE_POINT); "
+                           "allowed with ELEMENT_SELECTIVE_REDUCED: 0");
+  if (n.hourglass_form() == v1::HOURGLASS_STIFFNESS || n.hourglass_form() == v1::HOURGLASS_PHYSICAL)
+    throw SpecError(field, "subcycling needs the viscous hourglass form (numerics.hourglass_form HOURGLASS_VISCOUS); "
+                           "allowed with another form: 0");
+  if (n.nonlocal_damage_length() != 0.0)
+    throw SpecError(field, "subcycling needs a local damage (numerics.nonlocal_damage_length 0); allowed with a "
+                           "nonlocal damage: 0");
+}
+
 void validate_numerics(const v1::JobSpec& spec) {
   const auto& n = spec.numerics();
   require_range(n.element_size(), 1e-5, 1.0, "numerics.element_size", "m");
@@ -365,6 +386,7 @@ void validate_numerics(const v1::JobSpec& spec) {
   require_positive(n.energy_error_limit(), 10.0, "numerics.energy_error_limit", "");
   require_positive(n.max_memory_gb(), 64.0, "numerics.max_memory_gb", "GB");
   validate_nonlocal_damage(n);
+  validate_subcycling(n);
   const auto& o = spec.output();
   require_range(o.history_interval(), 1e-9, n.end_time(), "output.history_interval", "s (at most end_time)");
   if (o.field_interval() != 0.0)

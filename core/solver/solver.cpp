@@ -40,23 +40,10 @@ long Solver::integrate_nodes(double dt_velocity, double dt_position) {
   long first_bad = std::numeric_limits<long>::max();
 #pragma omp parallel for schedule(static) reduction(min : first_bad) if (count > kParallelThreshold)
   for (long i = 0; i < count; ++i) {
-    if (!n.active[i]) continue;
-    const double inv_mass = 1.0 / n.mass[i];
-    double vx = n.vx[i] + dt_velocity * n.fx[i] * inv_mass;
-    double vy = n.vy[i] + dt_velocity * n.fy[i] * inv_mass;
-    double vz = n.vz[i] + dt_velocity * n.fz[i] * inv_mass;
+    if (!n.active[i] || n.subcycled[i]) continue;  // a subcycled node keeps its force for its package
     // A held component keeps its prescribed value (zero on symmetry planes).
-    const std::uint8_t fixed = n.constraint[i];
-    if (fixed & kFixX) vx = n.vx[i];
-    if (fixed & kFixY) vy = n.vy[i];
-    if (fixed & kFixZ) vz = n.vz[i];
-    if (!std::isfinite(vx + vy + vz)) first_bad = std::min(first_bad, i);
-    n.vx[i] = vx;
-    n.vy[i] = vy;
-    n.vz[i] = vz;
-    n.x[i] += dt_position * vx;
-    n.y[i] += dt_position * vy;
-    n.z[i] += dt_position * vz;
+    if (!advance_node(n, static_cast<std::size_t>(i), dt_velocity, dt_position, n.fx[i], n.fy[i], n.fz[i]))
+      first_bad = std::min(first_bad, i);
     n.fx[i] = n.fy[i] = n.fz[i] = 0.0;
   }
   time_nodes_ += omp_get_wtime() - start;

@@ -21,6 +21,7 @@ void allocate_domain(Domain& domain, std::size_t node_count, const std::vector<i
   }
   n.constraint.assign(node_count, 0);
   n.active.assign(node_count, 1);
+  n.subcycled.assign(node_count, 0);
 
   auto& e = domain.elements;
   const std::size_t count = connectivity.size() / 8;

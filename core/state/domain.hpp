@@ -4,6 +4,7 @@
 // contiguous range of elements. Everything is allocated once when the model
 // is built; the cycle never allocates.
 #include <cstddef>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -22,11 +23,37 @@ struct NodeArrays {
   std::vector<double> mass;        // kg, lumped
   std::vector<std::uint8_t> constraint;
   std::vector<std::uint8_t> active;  // 0 once no live element holds the node
+  // 1 where the element package advances the node itself (fem/subcycling):
+  // the solver's update leaves it, and its force, alone. Derived state: the
+  // package marks it again on a restore.
+  std::vector<std::uint8_t> subcycled;
   // Node -> (element·8 + local corner) in a fixed order: the deterministic gather.
   std::vector<int> element_offsets, element_corners;
 
   std::size_t size() const { return x.size(); }
 };
+
+// One node's central-difference step with the force (fx, fy, fz):
+// v += Δt_v f/m, a held component keeping its prescribed value, then
+// x += Δt v. False when the velocity is not finite (it is stored anyway).
+inline bool advance_node(NodeArrays& n, std::size_t i, double dt_velocity, double dt_position, double fx, double fy,
+                         double fz) {
+  const double inv_mass = 1.0 / n.mass[i];
+  double vx = n.vx[i] + dt_velocity * fx * inv_mass;
+  double vy = n.vy[i] + dt_velocity * fy * inv_mass;
+  double vz = n.vz[i] + dt_velocity * fz * inv_mass;
+  const std::uint8_t fixed = n.constraint[i];
+  if (fixed & kFixX) vx = n.vx[i];
+  if (fixed & kFixY) vy = n.vy[i];
+  if (fixed & kFixZ) vz = n.vz[i];
+  n.vx[i] = vx;
+  n.vy[i] = vy;
+  n.vz[i] = vz;
+  n.x[i] += dt_position * vx;
+  n.y[i] += dt_position * vy;
+  n.z[i] += dt_position * vz;
+  return std::isfinite(vx + vy + vz);
+}
 
 // The 2x2x2 Gauss points of selectively reduced elements: stress and
 // history, point g of element e at 8e + g. Empty for one-point elements: the
@@ -103,6 +130,10 @@ struct FemControls {
   ElementFormulation formulation = ElementFormulation::one_point;
   double bulk_q1 = 0.0, bulk_q2 = 0.0;
   double nonlocal_damage_length = 0.0;  // m, radius of the HJC damage average (fem/nonlocal_damage); 0: local
+  // Elements whose step falls below this fraction of the median element
+  // step at the start are subcycled (fem/subcycling); 0: one step for all.
+  double subcycle_below = 0.0;
+  double min_step_fraction = 1e-3;  // the step floor, × the run's first step (also of the subcycles' ticks)
 };
 
 // What erosion and conversion have taken out of the elements, whole model
