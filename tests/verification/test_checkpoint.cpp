@@ -13,6 +13,7 @@
 #include <string>
 
 #include "api/simulation.hpp"
+#include "fem/element_forces.hpp"
 #include "verification/model_runner.hpp"
 
 namespace crater {
@@ -122,6 +123,22 @@ TEST(Checkpoint, SelectiveReducedShotContinuesBitwise) {
       R"( {"sizeX": 0.05, "sizeY": 0.05, "sizeZ": 0.05}}}, "numerics": {"elementSize": 0.0015,)"
       R"( "elementFormulation": "ELEMENT_SELECTIVE_REDUCED"}})";
   check_restart(shot, [](const Simulation& s) { return s.cycle() >= 300; }, 300);
+}
+
+TEST(Checkpoint, SubcycledShotContinuesBitwise) {
+  // The subcycled elements and nodes, each node's last tick and its held
+  // force are state the checkpoint must carry (fem/subcycling); checkpointed
+  // once elements are subcycled.
+  const std::string shot =
+      R"({"penetration": {"impactVelocity": 1400, "erosion": "EROSION_OFF", "target": {"box":)"
+      R"( {"sizeX": 0.05, "sizeY": 0.05, "sizeZ": 0.05}}}, "numerics": {"elementSize": 0.0015,)"
+      R"( "subcycleBelow": 0.25}})";
+  {
+    testing::ModelRunner run(shot);
+    run.run_until(1.0, [&] { return run.cycle() >= 300; });
+    ASSERT_GT(run.model->packages.elements->subcycling().element_count(), 0) << "subcycled at the checkpoint";
+  }
+  check_restart(shot, [](const Simulation& s) { return s.cycle() >= 300; }, 200);
 }
 
 TEST(Checkpoint, NonlocalDamageShotContinuesBitwise) {
