@@ -57,7 +57,6 @@ void ElementForces::find_nonlocal_neighbours_of_parts(const Domain& domain) {
 
 void ElementForces::initialize(State& state) {
   domain_ = &state.domain;
-  domain_mutable_ = &state.domain;
   scratch_.resize(state.domain.elements.size());
   // At the reference positions: the average is over the undeformed concrete.
   find_nonlocal_neighbours_of_parts(state.domain);

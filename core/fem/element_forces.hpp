@@ -46,7 +46,7 @@ class ElementForces final : public Package {
 
   void persist(Archive& a) override {
     a(min_dt_, first_bad_, removed_at_pass_, element_cycles_, deformable_elements_, rigid_dt_, time_);
-    if (subcycle_) subcycling_.persist(a, *domain_mutable_);
+    if (subcycle_) subcycling_.persist(a, *domain_);
   }
 
  private:
@@ -64,8 +64,7 @@ class ElementForces final : public Package {
   std::vector<Material> materials_;
   std::vector<NonlocalNeighbours> nonlocal_;
   ElementScratch scratch_;
-  const Domain* domain_ = nullptr;  // for energies(), set at initialize
-  Domain* domain_mutable_ = nullptr;  // for the subcycling's restore
+  Domain* domain_ = nullptr;  // for energies() and the subcycling's restore, set at initialize
   bool subcycle_ = false;
   ElementSubcycling subcycling_;
   // The median element step at the start (× time_step_scale), the

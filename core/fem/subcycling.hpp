@@ -93,7 +93,6 @@ class ElementSubcycling {
   std::vector<int> part_of_;        // per element: its part
   std::vector<int> elements_;       // the subcycled elements, ascending
   std::vector<int> nodes_;          // their nodes, ascending
-  std::vector<std::uint8_t> node_is_fine_;  // per node
   // Per fine node (index into nodes_): its position at t_n, the held force,
   // the fine elements' force, the step it was last moved with, and its
   // velocity over the last tick (while the regular pass sees the mean).
