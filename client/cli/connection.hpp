@@ -32,7 +32,15 @@ class Connection {
       ssl.pem_root_certs = read_small_file(options.tls_ca);
       credentials = grpc::SslCredentials(ssl);
     }
-    stub_ = v1::CraterService::NewStub(grpc::CreateChannel(options.server, credentials));
+    // gRPC's default reconnect backoff grows to two minutes: a daemon back
+    // from a restart would go unseen that long, and the job it re-queued
+    // (one a campaign gave up on and moved) would run to the end before the
+    // campaign could cancel it. A client that polls every half second can
+    // afford a connect attempt per second.
+    grpc::ChannelArguments arguments;
+    arguments.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 250);
+    arguments.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
+    stub_ = v1::CraterService::NewStub(grpc::CreateCustomChannel(options.server, credentials, arguments));
   }
   v1::CraterService::Stub& stub() { return *stub_; }
   // A context with the token and, for unary calls, a deadline.

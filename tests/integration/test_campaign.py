@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from service_testing import HANG_TIMEOUT, bin_path, long, small, tiny, wait_until
+from service_testing import HANG_TIMEOUT, bin_path, long, rigid_wall, small, tiny, wait_until
 
 
 def write_study(path, name, base, sweep=None, zip_=None):
@@ -135,7 +135,12 @@ def test_six_points_over_two_daemons_end_exactly_once_through_sigint_and_a_kille
 
 def test_a_daemon_away_past_the_reattach_timeout_has_its_point_run_elsewhere_once(daemons, tmp_path):
     first, second = daemons(workers=1), daemons(workers=1)
-    study = write_study(tmp_path / "s.json", "moved", long(), sweep={"rigidWall.impactVelocity": [60, 70]})
+    # The returned daemon runs its copy from the start at once; the copy must
+    # outlast the campaign's reconnect (at most about 1.2 s of backoff) and a
+    # poll (0.5 s) for the cancel to find it running, hence about 4 s a run
+    # rather than long()'s 1.5 s.
+    slow = rigid_wall(length=1.0, element_size=0.002, end_time=8e-4)
+    study = write_study(tmp_path / "s.json", "moved", slow, sweep={"rigidWall.impactVelocity": [60, 70]})
     out = tmp_path / "out"
     command = [bin_path("crater"), "campaign", "run", str(study), "--out", str(out), "--server", first.address,
                "--server", second.address, "--reattach-timeout", "2"]
