@@ -261,44 +261,60 @@ void SphSystem::add_bound_lists() {
   // M(j) of bound j: by the mirror symmetry, j's list gets M(a), which
   // exists (a is no farther from the plane than its pair is long, and the
   // image criterion has a margin over the pair test's rounding).
-  // Parallel over the searchers with atomic cursors: the fill order
-  // depends on the threads, the sort that ends it does not.
+  // Each thread collects the bound pairs of its share of the searchers;
+  // then each thread counts and fills the bound lists of its own range of
+  // entries from every thread's pairs. No atomics: one pass over all
+  // lists, two over the (fewer) bound pairs. The fill order depends on the
+  // threads, the sort that ends it does not.
   const long count = static_cast<long>(total);
   const bool parallel = count > kParallelThreshold;
-  auto for_bound_pairs = [&](auto&& visit) {
-#pragma omp parallel for schedule(dynamic, 256) if (parallel)
+  const int threads = parallel ? omp_get_max_threads() : 1;
+  if (bound_pairs_.size() < static_cast<std::size_t>(threads)) bound_pairs_.resize(static_cast<std::size_t>(threads));
+  bound_count_.assign(total, 0);
+  merged_.offsets.resize(total + 1);
+#pragma omp parallel num_threads(threads) if (parallel)
+  {
+    const int t = omp_get_thread_num(), team = omp_get_num_threads();
+    std::vector<BoundPair>& mine = bound_pairs_[static_cast<std::size_t>(t)];
+    mine.clear();
+#pragma omp for schedule(dynamic, 256)
     for (long a = 0; a < count; ++a) {
       if (!searches_[a]) continue;
       for (int k = lists_.begin(a); k < lists_.end(a); ++k) {
         const std::size_t j = static_cast<std::size_t>(lists_.neighbours[k]);
         if (!e.bound[j]) continue;
         if (e.real[j]) {
-          visit(j, static_cast<int>(a));
+          mine.push_back({static_cast<int>(j), static_cast<int>(a)});
         } else {
           const int image = image_of_[4 * a + e.mirror[j]];
-          if (image >= 0) visit(static_cast<std::size_t>(entry_of_[e.source[j]]), image);
+          if (image >= 0) mine.push_back({entry_of_[e.source[j]], image});
         }
       }
     }
-  };
-  bound_count_.assign(total, 0);
-  for_bound_pairs([&](std::size_t j, int) {
-#pragma omp atomic
-    ++bound_count_[j];
-  });
-  merged_.offsets.resize(total + 1);
-  merged_.offsets[0] = 0;
-  for (std::size_t k = 0; k < total; ++k)
-    merged_.offsets[k + 1] = merged_.offsets[k] + (searches_[k] ? lists_.end(k) - lists_.begin(k) : bound_count_[k]);
-  merged_.neighbours.resize(static_cast<std::size_t>(merged_.offsets[total]));
-  // bound_count_ becomes each bound list's fill cursor.
-  for (std::size_t k = 0; k < total; ++k) bound_count_[k] = merged_.begin(k);
-  for_bound_pairs([&](std::size_t j, int partner) {
-    int slot;
-#pragma omp atomic capture
-    slot = bound_count_[j]++;
-    merged_.neighbours[static_cast<std::size_t>(slot)] = partner;
-  });
+    // Only this team's buffers: any beyond it hold an earlier, wider team's pairs.
+    const std::size_t from = total * static_cast<std::size_t>(t) / static_cast<std::size_t>(team);
+    const std::size_t to = total * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team);
+    for (int u = 0; u < team; ++u)
+      for (const BoundPair& pair : bound_pairs_[static_cast<std::size_t>(u)])
+        if (static_cast<std::size_t>(pair.entry) >= from && static_cast<std::size_t>(pair.entry) < to)
+          ++bound_count_[static_cast<std::size_t>(pair.entry)];
+#pragma omp barrier
+#pragma omp single
+    {
+      merged_.offsets[0] = 0;
+      for (std::size_t k = 0; k < total; ++k)
+        merged_.offsets[k + 1] =
+            merged_.offsets[k] + (searches_[k] ? lists_.end(k) - lists_.begin(k) : bound_count_[k]);
+      merged_.neighbours.resize(static_cast<std::size_t>(merged_.offsets[total]));
+    }
+    // bound_count_ becomes each bound list's fill cursor.
+    for (std::size_t k = from; k < to; ++k) bound_count_[k] = merged_.begin(k);
+    for (int u = 0; u < team; ++u)
+      for (const BoundPair& pair : bound_pairs_[static_cast<std::size_t>(u)])
+        if (static_cast<std::size_t>(pair.entry) >= from && static_cast<std::size_t>(pair.entry) < to)
+          merged_.neighbours[static_cast<std::size_t>(bound_count_[static_cast<std::size_t>(pair.entry)]++)] =
+              pair.partner;
+  }
   // The active lists as they are; the bound ones in ascending entry order:
   // the order of the cell scan a bound searcher would make in a dense
   // grid (buckets ascend in z, y, x).

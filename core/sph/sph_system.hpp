@@ -164,6 +164,11 @@ class SphSystem {
   std::vector<double> unsorted_h_;
   std::vector<std::uint8_t> searches_;
   std::vector<int> entry_of_, image_of_, bound_count_;
+  // A bound entry and the partner its list gets (add_bound_lists), per thread.
+  struct BoundPair {
+    int entry, partner;
+  };
+  std::vector<std::vector<BoundPair>> bound_pairs_;
   NeighbourLists merged_;
   mutable std::vector<double> partials_;
   std::vector<std::uint8_t> occupancy_;
