@@ -261,59 +261,77 @@ void SphSystem::add_bound_lists() {
   // M(j) of bound j: by the mirror symmetry, j's list gets M(a), which
   // exists (a is no farther from the plane than its pair is long, and the
   // image criterion has a margin over the pair test's rounding).
-  // Each thread collects the bound pairs of its share of the searchers;
-  // then each thread counts and fills the bound lists of its own range of
-  // entries from every thread's pairs. No atomics: one pass over all
-  // lists, two over the (fewer) bound pairs. The fill order depends on the
-  // threads, the sort that ends it does not.
+  // No atomics: each thread collects the bound pairs of its share of the
+  // searchers and counts them per bound entry in its own column; the lists'
+  // offsets take every column, and each thread fills its own pairs from
+  // its own cursors. The fill order depends on the threads, the sort that
+  // ends it does not.
   const long count = static_cast<long>(total);
   const bool parallel = count > kParallelThreshold;
   const int threads = parallel ? omp_get_max_threads() : 1;
   if (bound_pairs_.size() < static_cast<std::size_t>(threads)) bound_pairs_.resize(static_cast<std::size_t>(threads));
-  bound_count_.assign(total, 0);
+  bound_columns_.assign(static_cast<std::size_t>(threads) * total, 0);
   merged_.offsets.resize(total + 1);
 #pragma omp parallel num_threads(threads) if (parallel)
   {
     const int t = omp_get_thread_num(), team = omp_get_num_threads();
     std::vector<BoundPair>& mine = bound_pairs_[static_cast<std::size_t>(t)];
-    mine.clear();
+    int* column = &bound_columns_[static_cast<std::size_t>(t) * total];
+    std::size_t used = 0;
 #pragma omp for schedule(dynamic, 256)
     for (long a = 0; a < count; ++a) {
       if (!searches_[a]) continue;
-      for (int k = lists_.begin(a); k < lists_.end(a); ++k) {
-        const std::size_t j = static_cast<std::size_t>(lists_.neighbours[k]);
-        if (!e.bound[j]) continue;
-        if (e.real[j]) {
-          mine.push_back({static_cast<int>(j), static_cast<int>(a)});
-        } else {
-          const int image = image_of_[4 * a + e.mirror[j]];
-          if (image >= 0) mine.push_back({entry_of_[e.source[j]], image});
-        }
+      const int from = lists_.begin(a), to = lists_.end(a);
+      if (mine.size() < used + static_cast<std::size_t>(to - from)) mine.resize(2 * (used + static_cast<std::size_t>(to - from)));
+      // Every partner is written, only the bound ones are kept: no branch
+      // on the (unpredictable) kind of each partner.
+      for (int k = from; k < to; ++k) {
+        const int j = lists_.neighbours[static_cast<std::size_t>(k)];
+        mine[used] = {j, static_cast<int>(a)};
+        used += e.bound[static_cast<std::size_t>(j)];
       }
     }
-    // Only this team's buffers: any beyond it hold an earlier, wider team's pairs.
-    const std::size_t from = total * static_cast<std::size_t>(t) / static_cast<std::size_t>(team);
-    const std::size_t to = total * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team);
-    for (int u = 0; u < team; ++u)
-      for (const BoundPair& pair : bound_pairs_[static_cast<std::size_t>(u)])
-        if (static_cast<std::size_t>(pair.entry) >= from && static_cast<std::size_t>(pair.entry) < to)
-          ++bound_count_[static_cast<std::size_t>(pair.entry)];
+    // A bound image M(j) found by a means that j's list gets M(a), the image
+    // of a across the same planes (or nothing, when a has no such image).
+    std::size_t kept = 0;
+    for (std::size_t q = 0; q < used; ++q) {
+      BoundPair pair = mine[q];
+      const std::size_t j = static_cast<std::size_t>(pair.entry);
+      if (!e.real[j]) {
+        pair.partner = image_of_[4 * static_cast<std::size_t>(pair.partner) + e.mirror[j]];
+        pair.entry = entry_of_[e.source[j]];
+        if (pair.partner < 0) continue;
+      }
+      mine[kept++] = pair;
+      ++column[pair.entry];
+    }
 #pragma omp barrier
 #pragma omp single
     {
       merged_.offsets[0] = 0;
-      for (std::size_t k = 0; k < total; ++k)
-        merged_.offsets[k + 1] =
-            merged_.offsets[k] + (searches_[k] ? lists_.end(k) - lists_.begin(k) : bound_count_[k]);
+      for (std::size_t k = 0; k < total; ++k) {
+        int length = lists_.end(k) - lists_.begin(k);
+        if (!searches_[k]) {
+          length = 0;
+          for (int u = 0; u < team; ++u) length += bound_columns_[static_cast<std::size_t>(u) * total + k];
+        }
+        merged_.offsets[k + 1] = merged_.offsets[k] + length;
+      }
       merged_.neighbours.resize(static_cast<std::size_t>(merged_.offsets[total]));
     }
-    // bound_count_ becomes each bound list's fill cursor.
-    for (std::size_t k = from; k < to; ++k) bound_count_[k] = merged_.begin(k);
-    for (int u = 0; u < team; ++u)
-      for (const BoundPair& pair : bound_pairs_[static_cast<std::size_t>(u)])
-        if (static_cast<std::size_t>(pair.entry) >= from && static_cast<std::size_t>(pair.entry) < to)
-          merged_.neighbours[static_cast<std::size_t>(bound_count_[static_cast<std::size_t>(pair.entry)]++)] =
-              pair.partner;
+    // Each column becomes its thread's fill cursors.
+#pragma omp for schedule(static)
+    for (long k = 0; k < count; ++k) {
+      int cursor = merged_.begin(static_cast<std::size_t>(k));
+      for (int u = 0; u < team; ++u) {
+        int& slot = bound_columns_[static_cast<std::size_t>(u) * total + static_cast<std::size_t>(k)];
+        const int n = slot;
+        slot = cursor;
+        cursor += n;
+      }
+    }
+    for (std::size_t q = 0; q < kept; ++q)
+      merged_.neighbours[static_cast<std::size_t>(column[mine[q].entry]++)] = mine[q].partner;
   }
   // The active lists as they are; the bound ones in ascending entry order:
   // the order of the cell scan a bound searcher would make in a dense

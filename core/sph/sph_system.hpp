@@ -163,12 +163,13 @@ class SphSystem {
   std::vector<double> unsorted_position_[3];
   std::vector<double> unsorted_h_;
   std::vector<std::uint8_t> searches_;
-  std::vector<int> entry_of_, image_of_, bound_count_;
+  std::vector<int> entry_of_, image_of_;
   // A bound entry and the partner its list gets (add_bound_lists), per thread.
   struct BoundPair {
     int entry, partner;
   };
   std::vector<std::vector<BoundPair>> bound_pairs_;
+  std::vector<int> bound_columns_;  // per thread, per entry: bound pairs, then fill cursors
   NeighbourLists merged_;
   mutable std::vector<double> partials_;
   std::vector<std::uint8_t> occupancy_;
