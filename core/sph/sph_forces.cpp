@@ -2,11 +2,12 @@
 
 namespace crater {
 
-void gather_entries(const ParticleArrays& p, SphEntries& e) {
+void gather_entries(const ParticleArrays& p, SphEntries& e, bool active_only) {
   const long count = static_cast<long>(e.size());
 #pragma omp parallel for schedule(static) if (count > kParallelCopyThreshold)
   for (long k = 0; k < count; ++k) {
     const std::size_t i = static_cast<std::size_t>(k);
+    if (active_only && e.bound[i]) continue;
     const std::size_t a = static_cast<std::size_t>(e.source[i]);
     // A reflection in x = 0 negates x and vx and the stress components with
     // one x index (xy, zx); in y = 0 likewise y, vy, xy, yz.

@@ -86,8 +86,9 @@ struct SphEntries {
 };
 
 // Copies the particle fields into the entries (positions, velocities and
-// stresses reflected for mirror images).
-void gather_entries(const ParticleArrays& particles, SphEntries& entries);
+// stresses reflected for mirror images); with active_only, only the entries
+// of active particles and their images.
+void gather_entries(const ParticleArrays& particles, SphEntries& entries, bool active_only = false);
 
 // f_i += m_i dv_i/dt for every real entry with a list (active and bound),
 // and energy_rate_i = de_i/dt with the same pair terms and the current

@@ -349,7 +349,12 @@ void SphSystem::add_bound_lists() {
 void SphSystem::add_pair_forces() {
   if (active_.empty() || entries_.size() == 0) return;
   const double start = omp_get_wtime();
-  gather_entries(particles_, entries_);
+  // Between the neighbour search (step 5) and these forces only the active
+  // particles' state changed: the bound ones were written before the search
+  // (SphCoupling::update), and the node update that moves them comes after.
+  // Bound entries are most of the entries (38k of 66k, against 6k active, at
+  // the end of the default shot), so they are not gathered again.
+  gather_entries(particles_, entries_, /*active_only=*/true);
   calc_pair_forces(entries_, lists_, controls_, particles_);
   time_forces_ += omp_get_wtime() - start;
 }
