@@ -190,12 +190,19 @@ bool SphSystem::build_neighbours(std::string& message) {
       // No partner (x_i ≥ 0) can reach an image farther than this from it:
       // |a − M(j)| ≥ x_a + x_j ≥ x_a. Inflated by 1e-9, as the cell scan is,
       // so that rounding never drops the image a bound list needs (below).
-      const double reach = (p.h[s] + h_max) * grow * (1.0 + 1e-9);
+      // Only active particles find a bound image: it needs an active
+      // particle's reach, and an active cell near it. Most images are of
+      // bound particles (22.5k images for 6.3k active particles at the end
+      // of the default shot, before this test).
+      const double reach = (p.h[s] + (bound ? h_active : h_max)) * grow * (1.0 + 1e-9);
+      auto reached = [&](double x, double y) {
+        return !bound || !occupancy || near_active_cell(x, y, p.z[s], reach);
+      };
       const bool near_x = controls_.symmetry.x && p.x[s] < reach;
       const bool near_y = controls_.symmetry.y && p.y[s] < reach;
-      if (near_x) add(s, kMirrorX, bound);
-      if (near_y) add(s, kMirrorY, bound);
-      if (near_x && near_y) add(s, kMirrorX | kMirrorY, bound);
+      if (near_x && reached(-p.x[s], p.y[s])) add(s, kMirrorX, bound);
+      if (near_y && reached(p.x[s], -p.y[s])) add(s, kMirrorY, bound);
+      if (near_x && near_y && reached(-p.x[s], -p.y[s])) add(s, kMirrorX | kMirrorY, bound);
     }
   }
   const std::size_t total = unsorted_source_.size();
