@@ -360,6 +360,14 @@ PenetrationContact::PenetrationContact(const Domain& domain, int projectile_body
   touched_velocity_.reserve(3 * nodes);
 }
 
+namespace {
+// Whether a node lies in the box (lo x, y, z, hi x, y, z) grown by margin.
+bool within_box(const NodeArrays& nd, int node, const double* box, double margin) {
+  return !(nd.x[node] < box[0] - margin || nd.x[node] > box[3] + margin || nd.y[node] < box[1] - margin ||
+           nd.y[node] > box[4] + margin || nd.z[node] < box[2] - margin || nd.z[node] > box[5] + margin);
+}
+}  // namespace
+
 // Largest speed among the nodes of the projectile's surface and of the
 // target's neighbourhood lists, m/s.
 double PenetrationContact::neighbourhood_speed(const NodeArrays& nd) const {
@@ -386,10 +394,16 @@ void PenetrationContact::refresh_neighbourhood(const Domain& domain, const doubl
   const double margin = projectile_candidates_.max_depth + allowance_;
   neighbourhood_nodes_.clear();
   for (const int node : target_.surface_nodes()) {
-    if (nd.x[node] < box[0] - margin || nd.x[node] > box[3] + margin || nd.y[node] < box[1] - margin ||
-        nd.y[node] > box[4] + margin || nd.z[node] < box[2] - margin || nd.z[node] > box[5] + margin)
-      continue;
+    if (!within_box(nd, node, box, margin)) continue;
     neighbourhood_nodes_.push_back(node);
+  }
+  // The target's interior nodes there (see search), ascending.
+  neighbourhood_interior_.clear();
+  const Body& body = domain.bodies[static_cast<std::size_t>(target_body_)];
+  for (std::size_t n = body.first_node; n < body.last_node; ++n) {
+    const int node = static_cast<int>(n);
+    if (!nd.active[node] || target_.on_surface(node) || !within_box(nd, node, box, margin)) continue;
+    neighbourhood_interior_.push_back(node);
   }
   target_.clear_exposed();
   travel_ = 0.0;
@@ -443,10 +457,18 @@ void PenetrationContact::search(const Domain& domain, double previous_dt) {
   const double margin = projectile_candidates_.max_depth;
   target_slaves_.clear();
   for (const int node : neighbourhood_nodes_) {
-    if (!nd.active[node] || !target_.on_surface(node)) continue;
-    if (nd.x[node] < box[0] - margin || nd.x[node] > box[3] + margin || nd.y[node] < box[1] - margin ||
-        nd.y[node] > box[4] + margin || nd.z[node] < box[2] - margin || nd.z[node] > box[5] + margin)
-      continue;
+    if (!nd.active[node] || !target_.on_surface(node) || !within_box(nd, node, box, margin)) continue;
+    target_slaves_.push_back(node);
+  }
+  // Interior target nodes too, after the surface ones: a nose that has
+  // pressed through a crushed surface layer meets nodes that are on no
+  // exterior face, and a surface-only contact lets them pass into it
+  // (measured: EROSION_OFF at 1400 m/s, 0.75 mm, subcycled, the nose
+  // coasting from 45 µs with 20 target nodes inside it). Before a breach
+  // none of them lies behind a projectile face, so they add no pair; one
+  // that erosion exposes is a surface node and comes with the others.
+  for (const int node : neighbourhood_interior_) {
+    if (!nd.active[node] || target_.on_surface(node) || !within_box(nd, node, box, margin)) continue;
     target_slaves_.push_back(node);
   }
 }
@@ -568,7 +590,8 @@ StepFailure PenetrationContact::after_velocity(State& state) {
 void PenetrationContact::persist(Archive& a) {
   projectile_.persist(a);
   target_.persist(a);
-  a(stats_, neighbourhood_faces_, neighbourhood_nodes_, neighbourhood_valid_, travel_, allowance_);
+  a(stats_, neighbourhood_faces_, neighbourhood_nodes_, neighbourhood_interior_, neighbourhood_valid_, travel_,
+    allowance_);
   a(pressed_, penetration_, pressed_cycle_, cycle_, work_, time_, cycle_force_, impulse_);
 }
 

@@ -13,7 +13,8 @@
 //     the last rebuild, Σ Δt (max projectile speed + max target speed in the
 //     lists), reaches the allowance; erosion adds its exposed faces at once;
 //  2. two passes — projectile surface nodes against target faces, then target
-//     surface nodes against projectile faces: each slave node is projected
+//     nodes against projectile faces (surface nodes, then interior ones: a
+//     nose that pressed through a crushed surface layer meets them): each slave node is projected
 //     (closest point on the bilinear face) onto the faces of its 27 grid
 //     cells and takes the nearest face, in contact if it lies behind it; the pair's normal and
 //     friction force are stored in the slave's slot (one slot per slave, so
@@ -198,6 +199,7 @@ class PenetrationContact final : public Package, public ErosionListener {
   // The target's faces and surface nodes near the projectile, refreshed when
   // the relative travel since the last refresh reaches the allowance.
   std::vector<int> neighbourhood_faces_, neighbourhood_nodes_;
+  std::vector<int> neighbourhood_interior_;  // the target's interior nodes there (slaves of pass 2 too)
   bool neighbourhood_valid_ = false;
   double travel_ = 0.0, allowance_ = 0.0;  // m
   std::vector<int> projectile_slaves_, target_slaves_;

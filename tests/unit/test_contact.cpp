@@ -232,6 +232,53 @@ TEST(ContactContinuity, NodePressedDeeperThanAThinLayerKeepsItsFace) {
   EXPECT_EQ(drive_into_thin_layer(0.15e-3, 1)[0], 0u);
 }
 
+// A block pressed through the 0.2 mm top layer of a target and on past the
+// layer below (target nodes held where they are: only the contact acts).
+// The 3 × 3 nodes of that second layer under the block lie on no exterior
+// face: a surface-only contact never sees them, and a nose that has pressed
+// through a crushed layer coasts on through the target's interior (the
+// EROSION_OFF 1400 m/s shot, README "Subcycling"). Every one of them must be
+// a pair once the block's bottom has passed it, pushed out through that
+// face (−z), with a penetration of the block's travel past the layer.
+TEST(ContactContinuity, InteriorNodesInsideTheProjectileArePushedOut) {
+  const double step = 5e-6, dt = 1e-8, layer = -0.2e-3;
+  Mesh projectile = make_box_mesh(uniform_axis(0.3e-3, 1.7e-3, 2), uniform_axis(0.3e-3, 1.7e-3, 2),
+                                  uniform_axis(0.0, 1e-3, 2));
+  Mesh target = make_box_mesh(uniform_axis(0.0, 2e-3, 4), uniform_axis(0.0, 2e-3, 4), {-1.2e-3, layer, 0.0});
+  Domain domain;
+  assemble_domain(domain,
+                  {BodyMesh{projectile, testing::elastic_steel(), BodyRole::projectile, -step / dt},
+                   BodyMesh{target, testing::elastic_steel(), BodyRole::target, 0.0}},
+                  SymmetryPlanes{});
+  PenetrationContact contact(domain, 0, 1, 0.0);
+  State state = testing::fixed_step_state(domain, dt);
+  const Body& body = domain.bodies[0];
+  const Body& target_body = domain.bodies[1];
+  std::vector<int> interior;  // the second layer's nodes under the block
+  for (int j = 1; j <= 3; ++j)
+    for (int i = 1; i <= 3; ++i) interior.push_back(static_cast<int>(target_body.first_node) + (1 * 5 + j) * 5 + i);
+  const int calls = 60;  // the bottom travels to −0.3 mm
+  for (int call = 0; call < calls; ++call) {
+    contact.add_forces(state);
+    contact.after_velocity(state);
+    const double bottom = -step * call;
+    int found = 0;
+    for (std::size_t s = 0; s < contact.target_slaves().size(); ++s) {
+      const int node = contact.target_slaves()[s];
+      if (std::find(interior.begin(), interior.end(), node) == interior.end()) continue;
+      const PenetrationContact::Pair& pair = contact.target_pairs()[s];
+      if (pair.face < 0) continue;
+      ++found;
+      EXPECT_LT(pair.force[2], 0.0) << "node " << node << " at call " << call;
+      EXPECT_NEAR(pair.penetration, layer - bottom, 1e-9) << "node " << node << " at call " << call;
+    }
+    // Past the layer by at least one step: every node under the block pairs.
+    if (bottom < layer - 0.5 * step) EXPECT_EQ(found, 9) << "bottom at " << bottom << " m";
+    if (bottom > layer) EXPECT_EQ(found, 0) << "bottom at " << bottom << " m";
+    for (std::size_t n = body.first_node; n < body.last_node; ++n) domain.nodes.z[n] -= step;
+  }
+}
+
 TEST(ContactImpact, BlockOnBlockConservesMomentumAndBoundsPenetration) {
   const DropResult r = drop_block(0.3);
   ASSERT_GT(r.cycles_in_contact, 3);  // the blocks did meet
