@@ -111,19 +111,25 @@ DropResult drop_block(double friction) {
   return r;
 }
 
-// The projectile block driven down into a target whose top layer of
-// elements is thin (0.2 mm over 1 mm: a crushed layer), 5 µm per call.
-// Returns the number of projectile nodes in contact after each call.
-std::vector<std::size_t> drive_into_thin_layer(double start_depth, int calls) {
-  const double step = 5e-6, dt = 1e-8;
-  Mesh projectile = make_box_mesh(uniform_axis(0.5e-3, 1.5e-3, 2), uniform_axis(0.5e-3, 1.5e-3, 2),
-                                  uniform_axis(-start_depth, 1e-3 - start_depth, 2));
-  Mesh target = make_box_mesh(uniform_axis(0.0, 2e-3, 4), uniform_axis(0.0, 2e-3, 4), {-1.2e-3, -0.2e-3, 0.0});
-  Domain domain;
+// A 1 mm steel block, 2 elements a side, over [lo, hi]² with its bottom at
+// `bottom`, moving down at step/dt onto a 2 mm steel target of 4 × 4
+// elements whose top layer is thin (0.2 mm over 1 mm: a crushed layer).
+constexpr double kDriveStep = 5e-6, kDriveDt = 1e-8, kThinLayer = -0.2e-3;
+void assemble_block_over_thin_layer(Domain& domain, double lo, double hi, double bottom) {
+  Mesh projectile = make_box_mesh(uniform_axis(lo, hi, 2), uniform_axis(lo, hi, 2), uniform_axis(bottom, bottom + 1e-3, 2));
+  Mesh target = make_box_mesh(uniform_axis(0.0, 2e-3, 4), uniform_axis(0.0, 2e-3, 4), {-1.2e-3, kThinLayer, 0.0});
   assemble_domain(domain,
-                  {BodyMesh{projectile, testing::elastic_steel(), BodyRole::projectile, -step / dt},
+                  {BodyMesh{projectile, testing::elastic_steel(), BodyRole::projectile, -kDriveStep / kDriveDt},
                    BodyMesh{target, testing::elastic_steel(), BodyRole::target, 0.0}},
                   SymmetryPlanes{});
+}
+
+// The projectile block driven down into that target, 5 µm per call.
+// Returns the number of projectile nodes in contact after each call.
+std::vector<std::size_t> drive_into_thin_layer(double start_depth, int calls) {
+  const double step = kDriveStep, dt = kDriveDt;
+  Domain domain;
+  assemble_block_over_thin_layer(domain, 0.5e-3, 1.5e-3, -start_depth);
   PenetrationContact contact(domain, 0, 1, 0.0);
   State state = testing::fixed_step_state(domain, dt);
   const Body& body = domain.bodies[0];
@@ -241,15 +247,9 @@ TEST(ContactContinuity, NodePressedDeeperThanAThinLayerKeepsItsFace) {
 // a pair once the block's bottom has passed it, pushed out through that
 // face (−z), with a penetration of the block's travel past the layer.
 TEST(ContactContinuity, InteriorNodesInsideTheProjectileArePushedOut) {
-  const double step = 5e-6, dt = 1e-8, layer = -0.2e-3;
-  Mesh projectile = make_box_mesh(uniform_axis(0.3e-3, 1.7e-3, 2), uniform_axis(0.3e-3, 1.7e-3, 2),
-                                  uniform_axis(0.0, 1e-3, 2));
-  Mesh target = make_box_mesh(uniform_axis(0.0, 2e-3, 4), uniform_axis(0.0, 2e-3, 4), {-1.2e-3, layer, 0.0});
+  const double step = kDriveStep, dt = kDriveDt, layer = kThinLayer;
   Domain domain;
-  assemble_domain(domain,
-                  {BodyMesh{projectile, testing::elastic_steel(), BodyRole::projectile, -step / dt},
-                   BodyMesh{target, testing::elastic_steel(), BodyRole::target, 0.0}},
-                  SymmetryPlanes{});
+  assemble_block_over_thin_layer(domain, 0.3e-3, 1.7e-3, 0.0);
   PenetrationContact contact(domain, 0, 1, 0.0);
   State state = testing::fixed_step_state(domain, dt);
   const Body& body = domain.bodies[0];
