@@ -279,8 +279,9 @@ bool Simulation::Impl::advance() {
 namespace {
 // The version of the layout every package's persist() writes: raised with
 // any change to it, so an older checkpoint is refused by name.
-// 5: Gauss-point state; 6: the resolved spec echoes numerics.nonlocal_damage_length.
-constexpr char kCheckpointMagic[] = "crater-checkpoint-6";
+// 5: Gauss-point state; 6: the resolved spec echoes numerics.nonlocal_damage_length;
+// 7: the penetration contact keeps its interior target nodes.
+constexpr char kCheckpointMagic[] = "crater-checkpoint-7";
 }
 
 void Simulation::Impl::persist(Archive& a) {
