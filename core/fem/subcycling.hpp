@@ -40,11 +40,14 @@ class ElementSubcycling {
   // the contact's forces on a fine node are held over the cycle, and its
   // pairs survive a crushed layer only while their penetration grows by
   // less than kContinuingReach per cycle (contact/penetration_contact).
-  // Measured on EROSION_OFF at 1400 m/s, 0.75 mm: with no cap (16-30 ticks)
-  // the nose slipped through the crushed layer at 22 µs and flew on at
-  // 430 m/s; with 4 or 8 ticks the projectile's velocity follows the single
-  // step's within 1% to 32 µs.
-  static constexpr double kMaxTicks = 8.0;
+  // Measured on EROSION_OFF at 1400 m/s, 0.75 mm, 2 threads, once the
+  // contact took the target's interior nodes (before that, with no cap, the
+  // nose slipped through the crushed layer at 22 µs): depth at rest 19.919 /
+  // 19.896 / 19.889 / 19.905 mm with 8 / 16 / 32 / no cap, in 5260 / 2771 /
+  // 1593 / 1019 cycles and 91 / 52 / 36 / 22 s; at 32 µs every one within
+  // 0.3% of the single step's velocity and depth. 32 keeps a margin against
+  // what no cap has not been tried on.
+  static constexpr double kMaxTicks = 32.0;
 
   // below: the fraction of first_dt (the run's first element step, already
   // × time_step_scale) under which an element is subcycled.
