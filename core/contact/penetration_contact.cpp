@@ -463,8 +463,8 @@ void PenetrationContact::search(const Domain& domain, double previous_dt) {
   // Interior target nodes too, after the surface ones: a nose that has
   // pressed through a crushed surface layer meets nodes that are on no
   // exterior face, and a surface-only contact lets them pass into it
-  // (measured: EROSION_OFF at 1400 m/s, 0.75 mm, subcycled, the nose
-  // coasting from 45 µs with 20 target nodes inside it). Before a breach
+  // (measured: EROSION_OFF at 1400 m/s, 0.75 mm, subcycled: from 50 µs
+  // nothing pushed on the nose, which coasted on at 280 m/s). Before a breach
   // none of them lies behind a projectile face, so they add no pair; one
   // that erosion exposes is a surface node and comes with the others.
   for (const int node : neighbourhood_interior_) {
