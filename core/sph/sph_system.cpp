@@ -192,8 +192,8 @@ bool SphSystem::build_neighbours(std::string& message) {
       // so that rounding never drops the image a bound list needs (below).
       // Only active particles find a bound image: it needs an active
       // particle's reach, and an active cell near it. Most images are of
-      // bound particles (22.5k images for 6.3k active particles at the end
-      // of the default shot, before this test).
+      // bound particles (at the end of the default shot before this test,
+      // 18.3k of 23.8k images for 6.7k active particles: sph_entries).
       const double reach = (p.h[s] + (bound ? h_active : h_max)) * grow * (1.0 + 1e-9);
       auto reached = [&](double x, double y) {
         return !bound || !occupancy || near_active_cell(x, y, p.z[s], reach);
@@ -359,8 +359,9 @@ void SphSystem::add_pair_forces() {
   // Between the neighbour search (step 5) and these forces only the active
   // particles' state changed: the bound ones were written before the search
   // (SphCoupling::update), and the node update that moves them comes after.
-  // Bound entries are most of the entries (38k of 66k, against 6k active, at
-  // the end of the default shot), so they are not gathered again.
+  // Bound entries are most of the entries (38k of 64k, against 7k active, at
+  // the end of the default shot: tests/benchmark/sph_entries), so they are
+  // not gathered again.
   gather_entries(particles_, entries_, /*active_only=*/true);
   calc_pair_forces(entries_, lists_, controls_, particles_);
   time_forces_ += omp_get_wtime() - start;

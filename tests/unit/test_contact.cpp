@@ -116,7 +116,8 @@ DropResult drop_block(double friction) {
 // elements whose top layer is thin (0.2 mm over 1 mm: a crushed layer).
 constexpr double kDriveStep = 5e-6, kDriveDt = 1e-8, kThinLayer = -0.2e-3;
 void assemble_block_over_thin_layer(Domain& domain, double lo, double hi, double bottom) {
-  Mesh projectile = make_box_mesh(uniform_axis(lo, hi, 2), uniform_axis(lo, hi, 2), uniform_axis(bottom, bottom + 1e-3, 2));
+  Mesh projectile =
+      make_box_mesh(uniform_axis(lo, hi, 2), uniform_axis(lo, hi, 2), uniform_axis(bottom, bottom + 1e-3, 2));
   Mesh target = make_box_mesh(uniform_axis(0.0, 2e-3, 4), uniform_axis(0.0, 2e-3, 4), {-1.2e-3, kThinLayer, 0.0});
   assemble_domain(domain,
                   {BodyMesh{projectile, testing::elastic_steel(), BodyRole::projectile, -kDriveStep / kDriveDt},
@@ -256,7 +257,8 @@ TEST(ContactContinuity, InteriorNodesInsideTheProjectileArePushedOut) {
   const Body& target_body = domain.bodies[1];
   std::vector<int> interior;  // the second layer's nodes under the block
   for (int j = 1; j <= 3; ++j)
-    for (int i = 1; i <= 3; ++i) interior.push_back(static_cast<int>(target_body.first_node) + (1 * 5 + j) * 5 + i);
+    for (int i = 1; i <= 3; ++i)
+      interior.push_back(static_cast<int>(target_body.first_node) + (1 * 5 + j) * 5 + i);
   const int calls = 60;  // the bottom travels to −0.3 mm
   for (int call = 0; call < calls; ++call) {
     contact.add_forces(state);
