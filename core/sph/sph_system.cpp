@@ -52,45 +52,6 @@ void SphSystem::extend_active_box(std::size_t a) {
   active_h_max_ = std::max(active_h_max_, particles_.h[a]);
 }
 
-bool SphSystem::build_active_occupancy(const double* lo, const double* hi, double cell) {
-  // Dense over the active box with one cell of margin; refused (plain box
-  // test instead) when absurdly large for the particle count.
-  for (int c = 0; c < 3; ++c) {
-    occupancy_origin_[c] = lo[c] - cell;
-    occupancy_dims_[c] = static_cast<long>(std::floor((hi[c] - lo[c]) / cell)) + 3;
-  }
-  const double cells = static_cast<double>(occupancy_dims_[0]) * static_cast<double>(occupancy_dims_[1]) *
-                       static_cast<double>(occupancy_dims_[2]);
-  if (!(cell > 0.0) || cells > std::max(8.0 * static_cast<double>(particles_.size()), 4.0e6)) return false;
-  occupancy_cell_ = cell;
-  occupancy_.assign(static_cast<std::size_t>(cells), 0);
-  for (const int a : active_) {
-    long index[3];
-    const double q[3] = {particles_.x[a], particles_.y[a], particles_.z[a]};
-    for (int c = 0; c < 3; ++c) index[c] = static_cast<long>(std::floor((q[c] - occupancy_origin_[c]) / cell));
-    occupancy_[static_cast<std::size_t>((index[2] * occupancy_dims_[1] + index[1]) * occupancy_dims_[0] + index[0])] = 1;
-  }
-  return true;
-}
-
-bool SphSystem::near_active_cell(double x, double y, double z, double reach) const {
-  const long k = static_cast<long>(std::ceil(reach / occupancy_cell_));
-  const double q[3] = {x, y, z};
-  long from[3], to[3];
-  for (int c = 0; c < 3; ++c) {
-    const long centre = static_cast<long>(std::floor((q[c] - occupancy_origin_[c]) / occupancy_cell_));
-    from[c] = std::max(0L, centre - k);
-    to[c] = std::min(occupancy_dims_[c] - 1, centre + k);
-  }
-  for (long iz = from[2]; iz <= to[2]; ++iz)
-    for (long iy = from[1]; iy <= to[1]; ++iy) {
-      const std::size_t row = static_cast<std::size_t>((iz * occupancy_dims_[1] + iy) * occupancy_dims_[0]);
-      for (long ix = from[0]; ix <= to[0]; ++ix)
-        if (occupancy_[row + static_cast<std::size_t>(ix)]) return true;
-    }
-  return false;
-}
-
 bool SphSystem::build_neighbours(std::string& message) {
   const ParticleArrays& p = particles_;
   const double grow = 1.0 + controls_.search_skin;
@@ -121,19 +82,23 @@ bool SphSystem::build_neighbours(std::string& message) {
   const std::size_t count = p.size();
   const std::size_t blocks = (count + kScanBlock - 1) / kScanBlock;
   block_counts_.assign(blocks + 1, 0);
+  reached_.resize(count);
   // Active particles scattered through the target (tension erosion) make
-  // their bounding box cover nearly every bound particle; an occupancy map
-  // of the active particles' cells keeps only those near one. A bound
-  // particle within reach of an active one is at most ceil(reach / cell)
-  // cells away on each axis, so the test never drops a real pair.
-  const bool occupancy = build_active_occupancy(lo, hi, 2.0 * h_active * grow);
+  // their bounding box cover nearly every bound particle; a map of the
+  // active particles' cells, each with its own largest h, keeps only the
+  // bound particles near one. It is a superset test (ReachMap), so it never
+  // drops a real pair.
+  const double map_cell = 2.0 * h_active * grow;
+  const bool mapped = active_map_.reset(lo, hi, map_cell, max_map_cells());
+  if (mapped)
+    for (const int a : active_) active_map_.add(p.x[a], p.y[a], p.z[a], p.h[a]);
   auto in_reach = [&](std::size_t b) {
     if (p.state[b] != ParticleState::bound) return false;
     const double reach = (h_active + p.h[b]) * grow;
     if (!(p.x[b] > lo[0] - reach && p.x[b] < hi[0] + reach && p.y[b] > lo[1] - reach &&
           p.y[b] < hi[1] + reach && p.z[b] > lo[2] - reach && p.z[b] < hi[2] + reach))
       return false;
-    return !occupancy || near_active_cell(p.x[b], p.y[b], p.z[b], reach);
+    return !mapped || active_map_.reaches(p.x[b], p.y[b], p.z[b], p.h[b], grow);
   };
   const long block_count = static_cast<long>(blocks);
 #pragma omp parallel for schedule(static) if (block_count > 1)
@@ -141,7 +106,10 @@ bool SphSystem::build_neighbours(std::string& message) {
     const std::size_t first = static_cast<std::size_t>(k) * kScanBlock;
     const std::size_t last = std::min(count, first + kScanBlock);
     int n = 0;
-    for (std::size_t b = first; b < last; ++b) n += in_reach(b) ? 1 : 0;
+    for (std::size_t b = first; b < last; ++b) {
+      reached_[b] = in_reach(b) ? 1 : 0;
+      n += reached_[b];
+    }
     block_counts_[k + 1] = n;
   }
   for (std::size_t k = 0; k < blocks; ++k) block_counts_[k + 1] += block_counts_[k];
@@ -152,11 +120,17 @@ bool SphSystem::build_neighbours(std::string& message) {
     const std::size_t last = std::min(count, first + kScanBlock);
     int slot = block_counts_[k];
     for (std::size_t b = first; b < last; ++b)
-      if (in_reach(b)) candidates_[slot++] = static_cast<int>(b);
+      if (reached_[b]) candidates_[slot++] = static_cast<int>(b);
   }
 
   // A bound particle in reach must carry its element's state (step 4).
+  double entries_lo[3] = {lo[0], lo[1], lo[2]}, entries_hi[3] = {hi[0], hi[1], hi[2]};
   for (const int b : candidates_) {
+    const double q[3] = {p.x[b], p.y[b], p.z[b]};
+    for (int c = 0; c < 3; ++c) {
+      entries_lo[c] = std::min(entries_lo[c], q[c]);
+      entries_hi[c] = std::max(entries_hi[c], q[c]);
+    }
     if (!(p.density[b] > 0.0) || !(p.h[b] > 0.0) || !(p.mass[b] > 0.0) ||
         !std::isfinite(p.density[b] + p.h[b] + p.mass[b])) {
       std::ostringstream out;
@@ -175,36 +149,11 @@ bool SphSystem::build_neighbours(std::string& message) {
   unsorted_source_.clear();
   unsorted_mirror_.clear();
   unsorted_bound_.clear();
-  auto add = [&](int particle, std::uint8_t mirror, std::uint8_t bound) {
-    unsorted_source_.push_back(particle);
-    unsorted_mirror_.push_back(mirror);
-    unsorted_bound_.push_back(bound);
-  };
-  for (const int a : active_) add(a, 0, 0);
-  for (const int b : candidates_) add(b, 0, 1);
+  for (const int a : active_) add_unsorted(a, 0, 0);
+  for (const int b : candidates_) add_unsorted(b, 0, 1);
   const std::size_t reals = unsorted_source_.size();
-  if (controls_.symmetry.x || controls_.symmetry.y) {
-    for (std::size_t k = 0; k < reals; ++k) {
-      const int s = unsorted_source_[k];
-      const std::uint8_t bound = unsorted_bound_[k];
-      // No partner (x_i ≥ 0) can reach an image farther than this from it:
-      // |a − M(j)| ≥ x_a + x_j ≥ x_a. Inflated by 1e-9, as the cell scan is,
-      // so that rounding never drops the image a bound list needs (below).
-      // Only active particles find a bound image: it needs an active
-      // particle's reach, and an active cell near it. Most images are of
-      // bound particles (at the end of the default shot before this test,
-      // 18.3k of 23.8k images for 6.7k active particles: sph_entries).
-      const double reach = (p.h[s] + (bound ? h_active : h_max)) * grow * (1.0 + 1e-9);
-      auto reached = [&](double x, double y) {
-        return !bound || !occupancy || near_active_cell(x, y, p.z[s], reach);
-      };
-      const bool near_x = controls_.symmetry.x && p.x[s] < reach;
-      const bool near_y = controls_.symmetry.y && p.y[s] < reach;
-      if (near_x && reached(-p.x[s], p.y[s])) add(s, kMirrorX, bound);
-      if (near_y && reached(p.x[s], -p.y[s])) add(s, kMirrorY, bound);
-      if (near_x && near_y && reached(-p.x[s], -p.y[s])) add(s, kMirrorX | kMirrorY, bound);
-    }
-  }
+  if (controls_.symmetry.x || controls_.symmetry.y)
+    add_mirror_images(reals, h_active, h_max, mapped ? map_cell : 0.0, entries_lo, entries_hi);
   const std::size_t total = unsorted_source_.size();
   for (auto& c : unsorted_position_) c.resize(total);
   unsorted_h_.resize(total);
@@ -252,6 +201,72 @@ bool SphSystem::build_neighbours(std::string& message) {
     if (e.real[k] && e.bound[k] && lists_.begin(k) != lists_.end(k))
       bound_participants_.push_back(e.source[k]);
   return true;
+}
+
+void SphSystem::add_unsorted(int particle, std::uint8_t mirror, std::uint8_t bound) {
+  unsorted_source_.push_back(particle);
+  unsorted_mirror_.push_back(mirror);
+  unsorted_bound_.push_back(bound);
+}
+
+double SphSystem::max_map_cells() const {
+  // Beyond this the maps are refused and the plain box test decides.
+  return std::max(8.0 * static_cast<double>(particles_.size()), 4.0e6);
+}
+
+void SphSystem::add_mirror_images(std::size_t reals, double h_active, double h_max, double map_cell,
+                                  const double* entries_lo, const double* entries_hi) {
+  const ParticleArrays& p = particles_;
+  const double grow = 1.0 + controls_.search_skin;
+  const bool mapped = map_cell > 0.0;
+  // An active particle's image is a partner of any real entry that
+  // reaches it, a bound particle's image only of an active one (only
+  // active particles find bound images). So an image joins the search
+  // only where such an entry is near (the maps below), which keeps out
+  // most of them: in the 1400 m/s shot 50.8k of 61.8k images were in no
+  // list when every particle within the largest h of the plane had one.
+  const bool entries_mapped = mapped && entry_map_.reset(entries_lo, entries_hi, map_cell, max_map_cells());
+  if (entries_mapped)
+    for (std::size_t k = 0; k < reals; ++k) {
+      const int s = unsorted_source_[k];
+      entry_map_.add(p.x[s], p.y[s], p.z[s], p.h[s]);
+    }
+  // Which images each real entry gets (bits kMirrorX, kMirrorY and
+  // kBothPlanes), in parallel; added in entry order after.
+  constexpr std::uint8_t kBothPlanes = 4;
+  image_bits_.resize(reals);
+  const long real_count = static_cast<long>(reals);
+#pragma omp parallel for schedule(static) if (real_count > kParallelCopyThreshold)
+  for (long k = 0; k < real_count; ++k) {
+    const int s = unsorted_source_[static_cast<std::size_t>(k)];
+    const std::uint8_t bound = unsorted_bound_[static_cast<std::size_t>(k)];
+    // No partner (x_j ≥ 0) can reach an image farther than this from it:
+    // |M(s) − j| ≥ x_s + x_j ≥ x_s. Inflated by 1e-9, as the cell scan
+    // is, so that rounding never drops the image a bound list needs
+    // (add_bound_lists); the maps' test is inflated alike.
+    const double reach = (p.h[s] + (bound ? h_active : h_max)) * grow * (1.0 + 1e-9);
+    const ReachMap& partners = bound ? active_map_ : entry_map_;
+    const bool partners_mapped = bound ? mapped : entries_mapped;
+    auto reached = [&](double x, double y) {
+      return !partners_mapped || partners.reaches(x, y, p.z[s], p.h[s], grow);
+    };
+    const bool near_x = controls_.symmetry.x && p.x[s] < reach;
+    const bool near_y = controls_.symmetry.y && p.y[s] < reach;
+    std::uint8_t bits = 0;
+    if (near_x && reached(-p.x[s], p.y[s])) bits |= kMirrorX;
+    if (near_y && reached(p.x[s], -p.y[s])) bits |= kMirrorY;
+    if (near_x && near_y && reached(-p.x[s], -p.y[s])) bits |= kBothPlanes;
+    image_bits_[static_cast<std::size_t>(k)] = bits;
+  }
+  for (std::size_t k = 0; k < reals; ++k) {
+    const std::uint8_t bits = image_bits_[k];
+    if (!bits) continue;
+    const int s = unsorted_source_[k];
+    const std::uint8_t bound = unsorted_bound_[k];
+    if (bits & kMirrorX) add_unsorted(s, kMirrorX, bound);
+    if (bits & kMirrorY) add_unsorted(s, kMirrorY, bound);
+    if (bits & kBothPlanes) add_unsorted(s, kMirrorX | kMirrorY, bound);
+  }
 }
 
 void SphSystem::add_bound_lists() {

@@ -60,6 +60,7 @@
 #include "materials/material.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/particles.hpp"
+#include "sph/reach_map.hpp"
 #include "sph/sph_forces.hpp"
 
 namespace crater {
@@ -141,13 +142,15 @@ class SphSystem {
   void book_force_energy(double half_dt_velocity);
   // Builds entries_ (gathered) and lists_ at the current positions.
   bool build_neighbours(std::string& message);
+  void add_unsorted(int particle, std::uint8_t mirror, std::uint8_t bound);
+  // The mirror images of the first `reals` unsorted entries that some
+  // partner can reach; map_cell 0 when the active map was refused.
+  void add_mirror_images(std::size_t reals, double h_active, double h_max, double map_cell,
+                         const double* entries_lo, const double* entries_hi);
+  double max_map_cells() const;
   // The bound entries' lists as the transpose of the active ones' (lists_
   // holds only the active searchers' lists on entry).
   void add_bound_lists();
-  // Occupancy map of the active particles' cells over their box; false
-  // when the map would be too large (callers then use the box alone).
-  bool build_active_occupancy(const double* lo, const double* hi, double cell);
-  bool near_active_cell(double x, double y, double z, double reach) const;
 
   ParticleArrays particles_;
   SphControls controls_;
@@ -163,6 +166,8 @@ class SphSystem {
   std::vector<double> unsorted_position_[3];
   std::vector<double> unsorted_h_;
   std::vector<std::uint8_t> searches_;
+  std::vector<std::uint8_t> reached_;     // per particle: a bound one in reach of the active ones
+  std::vector<std::uint8_t> image_bits_;  // per real entry: the images it gets
   std::vector<int> entry_of_, image_of_;
   // A bound entry and the partner its list gets (add_bound_lists), per thread.
   struct BoundPair {
@@ -172,9 +177,8 @@ class SphSystem {
   std::vector<int> bound_columns_;  // per thread, per entry: bound pairs, then fill cursors
   NeighbourLists merged_;
   mutable std::vector<double> partials_;
-  std::vector<std::uint8_t> occupancy_;
-  double occupancy_origin_[3] = {0, 0, 0}, occupancy_cell_ = 0.0;
-  long occupancy_dims_[3] = {0, 0, 0};
+  // The active particles, and every real entry, of the last search.
+  ReachMap active_map_, entry_map_;
   double coupling_energy_ = 0.0;
   double half_dt_velocity_ = 0.0;  // ½Δt_v of the last integrate_active
   // Bounding box and largest h of the active particles (within_reach_of_active).
