@@ -211,40 +211,42 @@ inline void gather_stress_over_rho2(const SphEntries& e, std::size_t i, double (
 struct PairSums {
   double l[3][3] = {};         // velocity gradient
   double energy_rate = 0.0;    // W/kg
+  // W/kg of this particle's mass: the bound partners' half of the pair work
+  // (see calc_state_for_particles).
+  double bound_energy_rate = 0.0;
   double max_mu = 0.0;         // m/s, largest |μ_ij| over approaching pairs
 };
 
-// With kKinematics false only the energy rate is summed: a bound entry
-// books its half of the pair work and keeps its element's state.
-template <bool kKinematics = true>
 inline PairSums sum_pairs(const SphEntries& e, const NeighbourLists& lists, std::size_t i,
                           const SphControls& controls) {
   PairSums s;
   double si[6];
   gather_stress_over_rho2(e, i, si);
-  for_each_pair_batch(e, lists, i, [&](const PairBatch& q) {
+  // Inlined by force: GCC stops inlining this visitor as it grows (one call
+  // per batch, the lanes through memory), and the loop then takes half as
+  // long again.
+  for_each_pair_batch(e, lists, i, [&](const PairBatch& q) __attribute__((always_inline)) {
     const auto [wx, wy, wz] = relative_velocity(e, i, q);  // v_j − v_i
     const Lanes mj = gather_lanes(e.mass, q.j);
     Lanes minus_mu;
     const Lanes pi = monaghan_viscosity(e, i, q, controls, minus_mu);
     const TractionLanes a = pair_traction(si, e, q, pi);
     const Lanes power = 0.5 * mj * (wx * a.x + wy * a.y + wz * a.z);
-    if constexpr (kKinematics) {
-      const Lanes vj = gather_lanes(e.volume, q.j);
-      const Lanes vwx = vj * wx, vwy = vj * wy, vwz = vj * wz;
-      const Lanes l[3][3] = {{vwx * q.gx, vwx * q.gy, vwx * q.gz},
-                             {vwy * q.gx, vwy * q.gy, vwy * q.gz},
-                             {vwz * q.gx, vwz * q.gy, vwz * q.gz}};
-      for (int k = 0; k < kLanes; ++k) {
-        if (!q.inside[k]) continue;
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) s.l[r][c] += l[r][c][k];
-        s.max_mu = std::max(s.max_mu, minus_mu[k]);
-        s.energy_rate += power[k];
-      }
-    } else {
-      for (int k = 0; k < kLanes; ++k)
-        if (q.inside[k]) s.energy_rate += power[k];
+    Lanes partner_bound;
+    for (int k = 0; k < kLanes; ++k) partner_bound[k] = e.bound[static_cast<std::size_t>(q.j[k])];
+    const Lanes bound_power = power * partner_bound;  // exactly power or 0
+    const Lanes vj = gather_lanes(e.volume, q.j);
+    const Lanes vwx = vj * wx, vwy = vj * wy, vwz = vj * wz;
+    const Lanes l[3][3] = {{vwx * q.gx, vwx * q.gy, vwx * q.gz},
+                           {vwy * q.gx, vwy * q.gy, vwy * q.gz},
+                           {vwz * q.gx, vwz * q.gy, vwz * q.gz}};
+    for (int k = 0; k < kLanes; ++k) {
+      if (!q.inside[k]) continue;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) s.l[r][c] += l[r][c][k];
+      s.max_mu = std::max(s.max_mu, minus_mu[k]);
+      s.energy_rate += power[k];
+      s.bound_energy_rate += bound_power[k];
     }
   });
   return s;
@@ -255,9 +257,15 @@ inline PairSums sum_pairs(const SphEntries& e, const NeighbourLists& lists, std:
 // The state update of every active particle from the velocities v_{n+1/2}
 // at the positions x_{n+1}: continuity density, smoothing length, Jaumann
 // rotation and the material update with D·Δt (the same update the elements
-// use), internal energy. Bound entries only book their half of the pair
-// work with active partners into entries.scratch (J), for the coupling
-// energy. Returns the smallest particle stable step.
+// use), internal energy. The bound particles' half of the pair work with
+// active partners goes into entries.scratch (J) of those partners, for the
+// coupling energy: a pair evaluated from either side gives exactly negated
+// traction and velocity difference, so bound j's term m_j·½ m_a (v_a −
+// v_j)·A·∇_j W equals active a's own term for j times m_a, and each pair of
+// a bound list is one of an active list (its transpose). That spares the
+// bound entries a pass over their lists (4.5% of the 1400 m/s shot's
+// samples); the sum is the same up to rounding, and the motion is untouched.
+// Returns the smallest particle stable step.
 //
 // Energy timing: the leapfrog kinetic energy changes by Δt_v F_n·v̄ with
 // v̄ = ½(v_{n−1/2} + v_{n+1/2}), so the matching internal energy is
@@ -289,12 +297,9 @@ SphStateResult calc_state_for_particles(SphEntries& entries, const NeighbourList
       }
       continue;
     }
-    if (entries.bound[i]) {
-      const double energy_rate = sph_detail::sum_pairs<false>(entries, lists, i, controls).energy_rate;
-      entries.scratch[i] = energy_dt * entries.mass[i] * energy_rate;
-      continue;
-    }
+    if (entries.bound[i]) continue;  // its share is booked by its active partners, below
     const sph_detail::PairSums s = sph_detail::sum_pairs(entries, lists, i, controls);
+    entries.scratch[i] = energy_dt * entries.mass[i] * s.bound_energy_rate;
     const std::size_t a = static_cast<std::size_t>(entries.source[i]);
     // Kinematics.
     double d[6], w[3];

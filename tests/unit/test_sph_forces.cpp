@@ -16,6 +16,7 @@
 #include "materials/hjc.hpp"
 #include "scene/defaults.hpp"
 #include "scene/model.hpp"
+#include "sph/kernel.hpp"
 #include "sph/sph_system.hpp"
 
 namespace crater {
@@ -394,6 +395,74 @@ void expect_mirror_equals_full(bool mirror_y) {
   for (std::size_t i = 0; i < h.size(); ++i)
     difference = std::max(difference, std::abs(plain.particles().fx[i] - h.fx[i]));
   EXPECT_GT(difference, 0.01 * scale);
+}
+
+// The bound particles' half of the pair work, ½Δt_v Σ_b m_b de_b/dt, by
+// brute force over every bound particle and every active one and its
+// mirror images, from the momentum equation's pair terms written out here
+// (sph_forces.hpp: de_i/dt = ½ Σ_j m_j (v_j − v_i)·(σ_i/ρ_i² + σ_j/ρ_j² −
+// Π_ij I)·∇_i W_ij), with the state the search saw.
+double bound_share_by_brute_force(const ParticleArrays& p, const SphControls& c, double half_dt) {
+  double sum = 0.0;
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    if (p.state[b] != ParticleState::bound) continue;
+    double rate = 0.0;
+    for (std::size_t a = 0; a < p.size(); ++a) {
+      if (p.state[a] != ParticleState::active) continue;
+      for (int mirror = 0; mirror < 4; ++mirror) {
+        if (((mirror & 1) && !c.symmetry.x) || ((mirror & 2) && !c.symmetry.y)) continue;
+        const double sx = (mirror & 1) ? -1.0 : 1.0, sy = (mirror & 2) ? -1.0 : 1.0;
+        const double xa[3] = {sx * p.x[a], sy * p.y[a], p.z[a]}, va[3] = {sx * p.vx[a], sy * p.vy[a], p.vz[a]};
+        const double d[3] = {p.x[b] - xa[0], p.y[b] - xa[1], p.z[b] - xa[2]};
+        const double w[3] = {va[0] - p.vx[b], va[1] - p.vy[b], va[2] - p.vz[b]};  // v_a − v_b
+        const double h = 0.5 * (p.h[a] + p.h[b]), r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        if (!(r2 < 4.0 * h * h)) continue;
+        double g[3];
+        sph_kernel::gradient(d, h, g);
+        const double approach = -(w[0] * d[0] + w[1] * d[1] + w[2] * d[2]);  // (v_b − v_a)·(x_b − x_a)
+        const double mu = h * approach / (r2 + c.epsilon * h * h);
+        const double pi = approach < 0.0 ? (-c.alpha * 0.5 * (p.sound_speed[a] + p.sound_speed[b]) * mu +
+                                            c.beta * mu * mu) / (0.5 * (p.density[a] + p.density[b]))
+                                         : 0.0;
+        // σ_a/ρ_a² + σ_b/ρ_b² − Π I, the image's shear components reflected.
+        const double flip[6] = {1.0, 1.0, 1.0, sx * sy, sy, sx};
+        double t[6];
+        for (int k = 0; k < 6; ++k)
+          t[k] = flip[k] * p.stress[k][a] / (p.density[a] * p.density[a]) +
+                 p.stress[k][b] / (p.density[b] * p.density[b]) - (k < 3 ? pi : 0.0);
+        const double traction[3] = {t[0] * g[0] + t[3] * g[1] + t[5] * g[2], t[3] * g[0] + t[1] * g[1] + t[4] * g[2],
+                                    t[5] * g[0] + t[4] * g[1] + t[2] * g[2]};
+        rate += 0.5 * p.mass[a] * (w[0] * traction[0] + w[1] * traction[1] + w[2] * traction[2]);
+      }
+    }
+    sum += half_dt * p.mass[b] * rate;
+  }
+  return sum;
+}
+
+TEST(SphForces, TheBoundParticlesShareOfThePairWorkIsTheirOwnPairTerms) {
+  // It is booked from the active side (each active particle's terms with its
+  // bound partners, times its mass): the same sum as the bound particles'
+  // own terms, in another order. Random velocities, stresses and smoothing
+  // lengths, a bound particle in five, both mirror planes.
+  SphControls controls;
+  controls.symmetry.x = controls.symmetry.y = true;
+  SphSystem system = jittered_block(6, 23, 40.0, 5e7, 5, controls);
+  const double dt = 2e-8;
+  ASSERT_TRUE(system.update_state(0.0, Material{kSteel}).ok());
+  system.add_pair_forces();
+  ASSERT_EQ(system.integrate_active(dt, dt), -1);
+  const double before = system.coupling_energy();
+  const ParticleArrays searched = system.particles();  // what update_state's search gathers
+  ASSERT_TRUE(system.update_state(dt, Material{kSteel}).ok());
+  const double expected = bound_share_by_brute_force(searched, controls, 0.5 * dt);
+  // Rounding only: the same terms in another order and factored as m_a·(…)
+  // (measured below 1e-14 relative); a dropped image or a wrong partner
+  // changes it by far more than 1e-10.
+  ASSERT_GT(std::abs(expected), 0.0);
+  EXPECT_NEAR(system.coupling_energy() - before, expected, 1e-10 * std::abs(expected));
+  std::printf("measured relative difference %.2e (limit 1e-10)\n",
+              std::abs((system.coupling_energy() - before) / expected - 1.0));
 }
 
 TEST(SphForces, MirrorPlaneXEqualsTheExplicitFullModel) { expect_mirror_equals_full(false); }
