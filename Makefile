@@ -27,7 +27,7 @@ BENCH_COMMIT := $(shell git rev-parse --short HEAD 2>/dev/null)$(shell git diff 
 bench: build
 	@status=0; for b in $(BUILD_DIR)/bin/bench_*; do echo "== $$b"; \
 	  CRATER_COMMIT=$(BENCH_COMMIT) $$b > $(BUILD_DIR)/bench.out || status=1; cat $(BUILD_DIR)/bench.out; \
-	  [ -z "$(BENCH_JSON)" ] || grep '^{' $(BUILD_DIR)/bench.out >> $(BENCH_JSON); done; exit $$status
+	  $(if $(BENCH_JSON),grep '^{' $(BUILD_DIR)/bench.out >> $(BENCH_JSON);) done; exit $$status
 
 # The paper's evidence as campaigns on a local daemon (tests/paper/make_paper.py):
 # docs/paper-reproduction.md at the default mesh (hours); QUICK=1 a coarse mesh in a
