@@ -21,6 +21,12 @@ add_subdirectory(benchmark)
 add_test(NAME layering.core_includes
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.py ${PROJECT_SOURCE_DIR}/core)
 
+# The top-level Makefile's recipes are valid shell for each README command
+# (make -n prints them, sh -n parses without running): `make bench` without
+# BENCH_JSON was a syntax error that no test saw.
+add_test(NAME makefile.recipes_parse
+  COMMAND bash -c "for target in build demo test bench 'bench BENCH_JSON=bench.json' paper sanitize fuzz; do make -s -n -C ${PROJECT_SOURCE_DIR} BUILD_DIR=${CMAKE_BINARY_DIR} $target | sh -n || { echo \"make $target: recipe does not parse\"; exit 1; }; done")
+
 # Fuzz harnesses and their replay of the seed corpus and past crashes (issue 12).
 add_subdirectory(fuzz)
 
