@@ -46,11 +46,33 @@ void ReachMap::add(double x, double y, double z, double h) {
   h_max_ = std::max(h_max_, h);
 }
 
+bool ReachMap::near_cell(int slot, const double* q, double h, double inflate) const {
+  if (slot < 0) return false;
+  const Cell& c = cells_[static_cast<std::size_t>(slot)];
+  double gap2 = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double g = std::max(0.0, std::max(c.lo[a] - q[a], q[a] - c.hi[a]));
+    gap2 += g * g;
+  }
+  const double reach = (h + c.h) * inflate;
+  return gap2 < reach * reach;
+}
+
 bool ReachMap::reaches(double x, double y, double z, double h, double grow) const {
   if (cells_.empty()) return false;
   const double inflate = grow * (1.0 + 1e-9);
   const double widest = (h + h_max_) * inflate;
   const double q[3] = {x, y, z};
+  // The query's own cell first: a bound particle next to active ones is
+  // usually found there, without the scan.
+  long home[3];
+  bool inside = true;
+  for (int a = 0; a < 3; ++a) {
+    home[a] = index_of(q[a], a);
+    inside = inside && home[a] >= 0 && home[a] < dims_[a];
+  }
+  const std::size_t own = static_cast<std::size_t>((home[2] * dims_[1] + home[1]) * dims_[0] + home[0]);
+  if (inside && near_cell(slot_[own], q, h, inflate)) return true;
   long from[3], to[3];
   for (int a = 0; a < 3; ++a) {
     from[a] = std::max(0L, index_of(q[a] - widest, a));
@@ -60,18 +82,8 @@ bool ReachMap::reaches(double x, double y, double z, double h, double grow) cons
   for (long iz = from[2]; iz <= to[2]; ++iz)
     for (long iy = from[1]; iy <= to[1]; ++iy) {
       const std::size_t row = static_cast<std::size_t>((iz * dims_[1] + iy) * dims_[0]);
-      for (long ix = from[0]; ix <= to[0]; ++ix) {
-        const int slot = slot_[row + static_cast<std::size_t>(ix)];
-        if (slot < 0) continue;
-        const Cell& c = cells_[static_cast<std::size_t>(slot)];
-        double gap2 = 0.0;
-        for (int a = 0; a < 3; ++a) {
-          const double g = std::max(0.0, std::max(c.lo[a] - q[a], q[a] - c.hi[a]));
-          gap2 += g * g;
-        }
-        const double reach = (h + c.h) * inflate;
-        if (gap2 < reach * reach) return true;
-      }
+      for (long ix = from[0]; ix <= to[0]; ++ix)
+        if (near_cell(slot_[row + static_cast<std::size_t>(ix)], q, h, inflate)) return true;
     }
   return false;
 }

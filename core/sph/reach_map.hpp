@@ -34,6 +34,8 @@ class ReachMap {
     double h;
   };
   long index_of(double q, int axis) const;
+  // Whether the occupied cell at `slot` (none when negative) is within reach of q.
+  bool near_cell(int slot, const double* q, double h, double inflate) const;
   double origin_[3] = {0.0, 0.0, 0.0};
   double inverse_cell_ = 0.0, h_max_ = 0.0;
   long dims_[3] = {0, 0, 0};
