@@ -71,8 +71,9 @@ bool ReachMap::reaches(double x, double y, double z, double h, double grow) cons
     home[a] = index_of(q[a], a);
     inside = inside && home[a] >= 0 && home[a] < dims_[a];
   }
-  const std::size_t own = static_cast<std::size_t>((home[2] * dims_[1] + home[1]) * dims_[0] + home[0]);
-  if (inside && near_cell(slot_[own], q, h, inflate)) return true;
+  if (inside && near_cell(slot_[static_cast<std::size_t>((home[2] * dims_[1] + home[1]) * dims_[0] + home[0])], q,
+                          h, inflate))
+    return true;
   long from[3], to[3];
   for (int a = 0; a < 3; ++a) {
     from[a] = std::max(0L, index_of(q[a] - widest, a));

@@ -10,7 +10,8 @@
 // smoothing lengths differ several times across the model: in the 1400 m/s
 // shot the active particles' largest h is 7 mm far out in the coarse mesh
 // against 1 mm at the axis, and a test with that one largest h kept 50.8k
-// mirror images that no list used, of 61.8k (tests/benchmark/sph_entries).
+// mirror images that no list used, of 61.8k (tests/benchmark/sph_entries
+// on the build before this map, 7d5dd80).
 #include <cstddef>
 #include <vector>
 
