@@ -280,8 +280,9 @@ namespace {
 // The version of the layout every package's persist() writes: raised with
 // any change to it, so an older checkpoint is refused by name.
 // 5: Gauss-point state; 6: the resolved spec echoes numerics.nonlocal_damage_length;
-// 7: the penetration contact keeps its interior target nodes.
-constexpr char kCheckpointMagic[] = "crater-checkpoint-7";
+// 7: the penetration contact keeps its interior target nodes; 8: only active
+// SPH entries have lists, and each entry's bound-force row is kept.
+constexpr char kCheckpointMagic[] = "crater-checkpoint-8";
 }
 
 void Simulation::Impl::persist(Archive& a) {

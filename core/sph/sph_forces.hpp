@@ -18,12 +18,14 @@
 // Monaghan artificial viscosity, only for approaching pairs (v_ij·x_ij < 0):
 //   μ_ij = h_ij v_ij·x_ij / (r² + ε h_ij²),  Π_ij = (−α c̄_ij μ_ij + β μ_ij²)/ρ̄_ij.
 //
-// Every sum is a per-point loop over that point's own neighbour list (both
-// directions stored), in list order: no scatter, no atomics, bitwise the
-// same on any thread count. A pair evaluated from either side yields
-// exactly negated terms (every factor is symmetric or exactly negated), so
-// the pair forces are equal and opposite up to the final multiplication by
-// m_i.
+// Only active particles have neighbour lists (their pairs with each other
+// stored in both directions, their pairs with bound particles once). An
+// active particle's sums loop over its own list in list order: no scatter,
+// no atomics, bitwise the same on any thread count. A pair evaluated from
+// either side yields exactly negated terms (every factor is symmetric or
+// exactly negated), so the pair forces are equal and opposite up to the
+// final multiplication by m_i; that is how a bound particle's forces are
+// summed, from its active partners' terms (BoundForceSums).
 #include <array>
 #include <algorithm>
 #include <cmath>
@@ -90,11 +92,32 @@ struct SphEntries {
 // of active particles and their images.
 void gather_entries(const ParticleArrays& particles, SphEntries& entries, bool active_only = false);
 
-// f_i += m_i dv_i/dt for every real entry with a list (active and bound),
-// and energy_rate_i = de_i/dt with the same pair terms and the current
+// The bound particles' side of the pair forces, summed from the active
+// side. Only active entries have lists; a bound entry's terms are its active
+// partners' terms negated (reflected for a partner's image), so the active
+// pass adds them up for it instead of evaluating every pair again from the
+// bound side. Deterministic on any thread count: the active entries are cut
+// into kParts fixed ranges of about equal pair counts, each range summed in
+// entry order into its own column of `sums`, and the columns added in range
+// order.
+struct BoundForceSums {
+  static constexpr int kParts = 8;
+  // Per entry: for a bound one the real entry its pairs feed (itself, or
+  // its source's real entry for an image); the entry count for an active
+  // one. Set by the search.
+  std::vector<int> row;
+  // kParts columns of `rows` rows each: f/m_b (m_b·Σ comes after) and the
+  // pair power. Zero between passes.
+  std::vector<std::array<double, 4>> sums;
+  std::size_t rows = 0;
+};
+
+// f_i += m_i dv_i/dt for every real entry: the active ones from their lists,
+// the bound ones from their active partners' terms (BoundForceSums); and
+// energy_rate_i = de_i/dt with the same pair terms and the current
 // velocities (v_{n−1/2}).
-void calc_pair_forces(SphEntries& entries, const NeighbourLists& lists,
-                      const SphControls& controls, ParticleArrays& particles);
+void calc_pair_forces(SphEntries& entries, const NeighbourLists& lists, const SphControls& controls,
+                      BoundForceSums& bound, ParticleArrays& particles);
 
 struct SphStateResult {
   double stable_dt = std::numeric_limits<double>::infinity();  // s, already × courant
@@ -261,10 +284,8 @@ inline PairSums sum_pairs(const SphEntries& e, const NeighbourLists& lists, std:
 // active partners goes into entries.scratch (J) of those partners, for the
 // coupling energy: a pair evaluated from either side gives exactly negated
 // traction and velocity difference, so bound j's term m_j·½ m_a (v_a −
-// v_j)·A·∇_j W equals active a's own term for j times m_a, and each pair of
-// a bound list is one of an active list (its transpose). That spares the
-// bound entries a pass over their lists (4.5% of the 1400 m/s shot's
-// samples); the sum is the same up to rounding, and the motion is untouched.
+// v_j)·A·∇_j W equals active a's own term for j times m_a (bound particles
+// have no lists of their own).
 // Returns the smallest particle stable step.
 //
 // Energy timing: the leapfrog kinetic energy changes by Δt_v F_n·v̄ with

@@ -1,6 +1,7 @@
 #include "sph/sph_system.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -38,7 +39,7 @@ void SphSystem::persist(Archive& a) {
   SphEntries& e = entries_;
   a(e.source, e.mirror, e.bound, e.real, e.x, e.y, e.z, e.vx, e.vy, e.vz, e.mass, e.density, e.volume, e.h,
     e.sound_speed, e.stress_over_rho2, e.energy_rate, e.scratch);
-  a(lists_.offsets, lists_.neighbours);
+  a(lists_.offsets, lists_.neighbours, bound_sums_.row);
   a(coupling_energy_, half_dt_velocity_, active_lo_, active_hi_, active_h_max_, particle_steps_,
     time_neighbours_, time_forces_);
 }
@@ -124,13 +125,7 @@ bool SphSystem::build_neighbours(std::string& message) {
   }
 
   // A bound particle in reach must carry its element's state (step 4).
-  double entries_lo[3] = {lo[0], lo[1], lo[2]}, entries_hi[3] = {hi[0], hi[1], hi[2]};
   for (const int b : candidates_) {
-    const double q[3] = {p.x[b], p.y[b], p.z[b]};
-    for (int c = 0; c < 3; ++c) {
-      entries_lo[c] = std::min(entries_lo[c], q[c]);
-      entries_hi[c] = std::max(entries_hi[c], q[c]);
-    }
     if (!(p.density[b] > 0.0) || !(p.h[b] > 0.0) || !(p.mass[b] > 0.0) ||
         !std::isfinite(p.density[b] + p.h[b] + p.mass[b])) {
       std::ostringstream out;
@@ -144,8 +139,6 @@ bool SphSystem::build_neighbours(std::string& message) {
 
   // Unsorted entries: active particles, bound candidates, then mirror
   // images of both near the symmetry planes.
-  double h_max = h_active;
-  for (const int b : candidates_) h_max = std::max(h_max, p.h[b]);
   unsorted_source_.clear();
   unsorted_mirror_.clear();
   unsorted_bound_.clear();
@@ -153,7 +146,7 @@ bool SphSystem::build_neighbours(std::string& message) {
   for (const int b : candidates_) add_unsorted(b, 0, 1);
   const std::size_t reals = unsorted_source_.size();
   if (controls_.symmetry.x || controls_.symmetry.y)
-    add_mirror_images(reals, h_active, h_max, mapped ? map_cell : 0.0, entries_lo, entries_hi);
+    add_mirror_images(reals, h_active, mapped);
   const std::size_t total = unsorted_source_.size();
   for (auto& c : unsorted_position_) c.resize(total);
   unsorted_h_.resize(total);
@@ -189,17 +182,13 @@ bool SphSystem::build_neighbours(std::string& message) {
   }
   gather_entries(p, e);
   // Only active particles search: each finds every partner, bound ones
-  // included, and the bound particles' lists are the transpose.
+  // included; a bound particle's pair forces are summed from its active
+  // partners' lists (calc_pair_forces), so it needs no list of its own.
   searches_.resize(total);
   for (std::size_t k = 0; k < total; ++k) searches_[k] = e.real[k] && !e.bound[k];
   grid_.find_neighbours(e.x.data(), e.y.data(), e.z.data(), e.h.data(), e.bound.data(),
                         searches_.data(), total, grow, lists_);
-  add_bound_lists();
-
-  bound_participants_.clear();
-  for (std::size_t k = 0; k < total; ++k)
-    if (e.real[k] && e.bound[k] && lists_.begin(k) != lists_.end(k))
-      bound_participants_.push_back(e.source[k]);
+  find_bound_participants();
   return true;
 }
 
@@ -214,23 +203,16 @@ double SphSystem::max_map_cells() const {
   return std::max(8.0 * static_cast<double>(particles_.size()), 4.0e6);
 }
 
-void SphSystem::add_mirror_images(std::size_t reals, double h_active, double h_max, double map_cell,
-                                  const double* entries_lo, const double* entries_hi) {
+void SphSystem::add_mirror_images(std::size_t reals, double h_active, bool mapped) {
   const ParticleArrays& p = particles_;
   const double grow = 1.0 + controls_.search_skin;
-  const bool mapped = map_cell > 0.0;
-  // An active particle's image is a partner of any real entry that
-  // reaches it, a bound particle's image only of an active one (only
-  // active particles find bound images). So an image joins the search
-  // only where such an entry is near (the maps below), which keeps out
-  // most of them: in the 1400 m/s shot 50.8k of 61.8k images were in no
-  // list when every particle within the largest h of the plane had one.
-  const bool entries_mapped = mapped && entry_map_.reset(entries_lo, entries_hi, map_cell, max_map_cells());
-  if (entries_mapped)
-    for (std::size_t k = 0; k < reals; ++k) {
-      const int s = unsorted_source_[k];
-      entry_map_.add(p.x[s], p.y[s], p.z[s], p.h[s]);
-    }
+  // Only active particles search, so an image is needed only where an
+  // active particle can reach it (the active map): a bound particle's pair
+  // with an active one's image is the mirror of the active one's pair with
+  // the bound one's image, and is summed from that side (calc_pair_forces).
+  // This keeps out most images: in the 1400 m/s shot 50.8k of 61.8k were
+  // in no list when every particle within the largest h of the plane had
+  // one.
   // Which images each real entry gets (bits kMirrorX, kMirrorY and
   // kBothPlanes), in parallel; added in entry order after.
   constexpr std::uint8_t kBothPlanes = 4;
@@ -239,17 +221,12 @@ void SphSystem::add_mirror_images(std::size_t reals, double h_active, double h_m
 #pragma omp parallel for schedule(static) if (real_count > kParallelCopyThreshold)
   for (long k = 0; k < real_count; ++k) {
     const int s = unsorted_source_[static_cast<std::size_t>(k)];
-    const std::uint8_t bound = unsorted_bound_[static_cast<std::size_t>(k)];
-    // No partner (x_j ≥ 0) can reach an image farther than this from it:
-    // |M(s) − j| ≥ x_s + x_j ≥ x_s. Inflated by 1e-9, as the cell scan
-    // is, so that rounding never drops the image a bound list needs
-    // (add_bound_lists); the maps' test is inflated alike.
-    const double reach = (p.h[s] + (bound ? h_active : h_max)) * grow * (1.0 + 1e-9);
-    const ReachMap& partners = bound ? active_map_ : entry_map_;
-    const bool partners_mapped = bound ? mapped : entries_mapped;
-    auto reached = [&](double x, double y) {
-      return !partners_mapped || partners.reaches(x, y, p.z[s], p.h[s], grow);
-    };
+    // No active partner (x_j ≥ 0) can reach an image farther than this
+    // from it: |M(s) − j| ≥ x_s + x_j ≥ x_s. Inflated by 1e-9, as the cell
+    // scan is, so that rounding never drops an image the scan would find;
+    // the map's test is inflated alike.
+    const double reach = (p.h[s] + h_active) * grow * (1.0 + 1e-9);
+    auto reached = [&](double x, double y) { return !mapped || active_map_.reaches(x, y, p.z[s], p.h[s], grow); };
     const bool near_x = controls_.symmetry.x && p.x[s] < reach;
     const bool near_y = controls_.symmetry.y && p.y[s] < reach;
     std::uint8_t bits = 0;
@@ -269,103 +246,35 @@ void SphSystem::add_mirror_images(std::size_t reals, double h_active, double h_m
   }
 }
 
-void SphSystem::add_bound_lists() {
+void SphSystem::find_bound_participants() {
   const SphEntries& e = entries_;
   const std::size_t total = e.size();
-  // The real entry of each particle, and of each real entry its images.
+  // The row each bound partner feeds: its real entry's (an image feeds its
+  // source's); the scratch row `total` for an active one.
   entry_of_.resize(particles_.size());
   for (std::size_t k = 0; k < total; ++k)
     if (e.real[k]) entry_of_[static_cast<std::size_t>(e.source[k])] = static_cast<int>(k);
-  image_of_.assign(4 * total, -1);
+  std::vector<int>& row = bound_sums_.row;
+  row.resize(total);
   for (std::size_t k = 0; k < total; ++k)
-    if (!e.real[k]) image_of_[4 * static_cast<std::size_t>(entry_of_[e.source[k]]) + e.mirror[k]] = static_cast<int>(k);
-  // Active a found bound j: j's list gets a. Active a found the image
-  // M(j) of bound j: by the mirror symmetry, j's list gets M(a), which
-  // exists (a is no farther from the plane than its pair is long, and the
-  // image criterion has a margin over the pair test's rounding).
-  // No atomics: each thread collects the bound pairs of its share of the
-  // searchers and counts them per bound entry in its own column; the lists'
-  // offsets take every column, and each thread fills its own pairs from
-  // its own cursors. The fill order depends on the threads, the sort that
-  // ends it does not.
+    row[k] = e.bound[k] ? entry_of_[static_cast<std::size_t>(e.source[k])] : static_cast<int>(total);
+  // A bound particle takes part when some active list holds it or its
+  // image. Every partner's row is marked, the scratch one too: no branch on
+  // the (unpredictable) kind of each partner. The marks are the same
+  // whichever thread sets them.
+  partnered_.assign(total + 1, 0);
   const long count = static_cast<long>(total);
-  const bool parallel = count > kParallelThreshold;
-  const int threads = parallel ? omp_get_max_threads() : 1;
-  if (bound_pairs_.size() < static_cast<std::size_t>(threads)) bound_pairs_.resize(static_cast<std::size_t>(threads));
-  bound_columns_.assign(static_cast<std::size_t>(threads) * total, 0);
-  merged_.offsets.resize(total + 1);
-#pragma omp parallel num_threads(threads) if (parallel)
-  {
-    const int t = omp_get_thread_num(), team = omp_get_num_threads();
-    std::vector<BoundPair>& mine = bound_pairs_[static_cast<std::size_t>(t)];
-    int* column = &bound_columns_[static_cast<std::size_t>(t) * total];
-    std::size_t used = 0;
-#pragma omp for schedule(dynamic, 256)
-    for (long a = 0; a < count; ++a) {
-      if (!searches_[a]) continue;
-      const int from = lists_.begin(a), to = lists_.end(a);
-      if (mine.size() < used + static_cast<std::size_t>(to - from)) mine.resize(2 * (used + static_cast<std::size_t>(to - from)));
-      // Every partner is written, only the bound ones are kept: no branch
-      // on the (unpredictable) kind of each partner.
-      for (int k = from; k < to; ++k) {
-        const int j = lists_.neighbours[static_cast<std::size_t>(k)];
-        mine[used] = {j, static_cast<int>(a)};
-        used += e.bound[static_cast<std::size_t>(j)];
-      }
+#pragma omp parallel for schedule(dynamic, 256) if (count > kParallelThreshold)
+  for (long a = 0; a < count; ++a) {
+    if (!searches_[static_cast<std::size_t>(a)]) continue;
+    for (int k = lists_.begin(static_cast<std::size_t>(a)); k < lists_.end(static_cast<std::size_t>(a)); ++k) {
+      const std::size_t j = static_cast<std::size_t>(lists_.neighbours[static_cast<std::size_t>(k)]);
+      std::atomic_ref<std::uint8_t>(partnered_[static_cast<std::size_t>(row[j])]).store(1, std::memory_order_relaxed);
     }
-    // A bound image M(j) found by a means that j's list gets M(a), the image
-    // of a across the same planes (or nothing, when a has no such image).
-    std::size_t kept = 0;
-    for (std::size_t q = 0; q < used; ++q) {
-      BoundPair pair = mine[q];
-      const std::size_t j = static_cast<std::size_t>(pair.entry);
-      if (!e.real[j]) {
-        pair.partner = image_of_[4 * static_cast<std::size_t>(pair.partner) + e.mirror[j]];
-        pair.entry = entry_of_[e.source[j]];
-        if (pair.partner < 0) continue;
-      }
-      mine[kept++] = pair;
-      ++column[pair.entry];
-    }
-#pragma omp barrier
-#pragma omp single
-    {
-      merged_.offsets[0] = 0;
-      for (std::size_t k = 0; k < total; ++k) {
-        int length = lists_.end(k) - lists_.begin(k);
-        if (!searches_[k]) {
-          length = 0;
-          for (int u = 0; u < team; ++u) length += bound_columns_[static_cast<std::size_t>(u) * total + k];
-        }
-        merged_.offsets[k + 1] = merged_.offsets[k] + length;
-      }
-      merged_.neighbours.resize(static_cast<std::size_t>(merged_.offsets[total]));
-    }
-    // Each column becomes its thread's fill cursors.
-#pragma omp for schedule(static)
-    for (long k = 0; k < count; ++k) {
-      int cursor = merged_.begin(static_cast<std::size_t>(k));
-      for (int u = 0; u < team; ++u) {
-        int& slot = bound_columns_[static_cast<std::size_t>(u) * total + static_cast<std::size_t>(k)];
-        const int n = slot;
-        slot = cursor;
-        cursor += n;
-      }
-    }
-    for (std::size_t q = 0; q < kept; ++q)
-      merged_.neighbours[static_cast<std::size_t>(column[mine[q].entry]++)] = mine[q].partner;
   }
-  // The active lists as they are; the bound ones in ascending entry order:
-  // the order of the cell scan a bound searcher would make in a dense
-  // grid (buckets ascend in z, y, x).
-#pragma omp parallel for schedule(dynamic, 256) if (parallel)
-  for (long k = 0; k < count; ++k) {
-    auto from = lists_.neighbours.begin() + lists_.begin(k), to = lists_.neighbours.begin() + lists_.end(k);
-    if (searches_[k]) std::copy(from, to, merged_.neighbours.begin() + merged_.begin(k));
-    else if (e.bound[k] && e.real[k])
-      std::sort(merged_.neighbours.begin() + merged_.begin(k), merged_.neighbours.begin() + merged_.end(k));
-  }
-  std::swap(lists_, merged_);
+  bound_participants_.clear();
+  for (std::size_t k = 0; k < total; ++k)
+    if (e.real[k] && e.bound[k] && partnered_[k]) bound_participants_.push_back(e.source[k]);
 }
 
 void SphSystem::add_pair_forces() {
@@ -378,7 +287,7 @@ void SphSystem::add_pair_forces() {
   // the end of the default shot: tests/benchmark/sph_entries), so they are
   // not gathered again.
   gather_entries(particles_, entries_, /*active_only=*/true);
-  calc_pair_forces(entries_, lists_, controls_, particles_);
+  calc_pair_forces(entries_, lists_, controls_, bound_sums_, particles_);
   time_forces_ += omp_get_wtime() - start;
 }
 

@@ -6,7 +6,9 @@
 // Per cycle, in this order (t_n → t_{n+1}):
 //   1. add_pair_forces()          SPH pair forces from σ_n at x_n into fx, fy, fz of the
 //                                 active particles and of the bound participants
-//                                 (neighbour lists of the last update_state).
+//                                 (the active particles' neighbour lists of the last
+//                                 update_state; a bound particle's forces are summed
+//                                 from its active partners' pair terms).
 //   2. the coupling code reads fx, fy, fz of bound_participants() and passes
 //      each to its element's nodes (1/8 each) before the node update; contact
 //      forces on active particles may be added to fx, fy, fz here too.
@@ -144,13 +146,12 @@ class SphSystem {
   bool build_neighbours(std::string& message);
   void add_unsorted(int particle, std::uint8_t mirror, std::uint8_t bound);
   // The mirror images of the first `reals` unsorted entries that some
-  // partner can reach; map_cell 0 when the active map was refused.
-  void add_mirror_images(std::size_t reals, double h_active, double h_max, double map_cell,
-                         const double* entries_lo, const double* entries_hi);
+  // active particle can reach; mapped false when the active map was refused.
+  void add_mirror_images(std::size_t reals, double h_active, bool mapped);
   double max_map_cells() const;
-  // The bound entries' lists as the transpose of the active ones' (lists_
-  // holds only the active searchers' lists on entry).
-  void add_bound_lists();
+  // The bound entries that some active list holds (directly or as an
+  // image), and the row each entry feeds in bound_sums_.
+  void find_bound_participants();
 
   ParticleArrays particles_;
   SphControls controls_;
@@ -168,17 +169,12 @@ class SphSystem {
   std::vector<std::uint8_t> searches_;
   std::vector<std::uint8_t> reached_;     // per particle: a bound one in reach of the active ones
   std::vector<std::uint8_t> image_bits_;  // per real entry: the images it gets
-  std::vector<int> entry_of_, image_of_;
-  // A bound entry and the partner its list gets (add_bound_lists), per thread.
-  struct BoundPair {
-    int entry, partner;
-  };
-  std::vector<std::vector<BoundPair>> bound_pairs_;
-  std::vector<int> bound_columns_;  // per thread, per entry: bound pairs, then fill cursors
-  NeighbourLists merged_;
+  std::vector<int> entry_of_;             // per particle: its real entry in the last search
+  std::vector<std::uint8_t> partnered_;  // per entry (+ scratch): some active list holds it
+  BoundForceSums bound_sums_;
   mutable std::vector<double> partials_;
-  // The active particles, and every real entry, of the last search.
-  ReachMap active_map_, entry_map_;
+  // The active particles of the last search.
+  ReachMap active_map_;
   double coupling_energy_ = 0.0;
   double half_dt_velocity_ = 0.0;  // ½Δt_v of the last integrate_active
   // Bounding box and largest h of the active particles (within_reach_of_active).

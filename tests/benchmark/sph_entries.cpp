@@ -2,7 +2,9 @@
 // "Performance"): per printed cycle the search's entries by kind — active
 // particles, bound ones (and how many of them have an active partner),
 // mirror images (and how many are of bound particles) — and the pairs in
-// the active and the bound entries' lists. The pair loops' cost follows
+// the active entries' lists, of them those with a bound partner (each is
+// also the bound particle's pair, summed from the active side). Only active
+// entries have lists. The pair loops' cost follows
 // these counts, not the active particles alone. Each printed cycle also
 // gives the images no list uses, the largest smoothing lengths, and the
 // step the elements and the particles would each allow; the last line says
@@ -38,23 +40,22 @@ void print_counts(long cycle, const crater::Model& model) {
   const crater::SphSystem& system = model.packages.sph->system();
   const crater::SphEntries& e = system.entries();
   const crater::NeighbourLists& lists = system.neighbour_lists();
-  std::size_t active = 0, bound = 0, partnered = 0, images = 0, bound_images = 0, active_pairs = 0, bound_pairs = 0;
+  std::size_t active = 0, bound = 0, images = 0, bound_images = 0, active_pairs = 0, bound_pairs = 0;
   for (std::size_t k = 0; k < e.size(); ++k) {
-    const std::size_t pairs = static_cast<std::size_t>(lists.end(k) - lists.begin(k));
     if (!e.real[k]) {
       ++images;
       bound_images += e.bound[k];
     } else if (e.bound[k]) {
       ++bound;
-      partnered += pairs > 0 ? 1 : 0;
-      bound_pairs += pairs;
     } else {
       ++active;
-      active_pairs += pairs;
+      active_pairs += static_cast<std::size_t>(lists.end(k) - lists.begin(k));
+      for (int n = lists.begin(k); n < lists.end(k); ++n) bound_pairs += e.bound[static_cast<std::size_t>(lists.neighbours[n])];
     }
   }
+  const std::size_t partnered = system.bound_participants().size();
   std::printf("cycle %ld: entries %zu = active %zu + bound %zu (%zu with an active partner) + images %zu (%zu of bound"
-              " particles); pairs in active lists %zu, in bound lists %zu\n",
+              " particles); pairs in active lists %zu, %zu of them with a bound partner\n",
               cycle, e.size(), active, bound, partnered, images, bound_images, active_pairs, bound_pairs);
   std::vector<char> used(e.size(), 0);
   for (const int j : lists.neighbours) used[static_cast<std::size_t>(j)] = 1;

@@ -1,5 +1,5 @@
-// SPH neighbour search (core/sph/neighbour_grid, SphSystem): lists equal a
-// brute-force O(N²) search, for a random cloud with active, bound and
+// SPH neighbour search (core/sph/neighbour_grid, SphSystem): the pairs equal
+// a brute-force O(N²) search, for a random cloud with active, bound and
 // inactive particles, with mirror images, and for clusters 1 km apart.
 #include <gtest/gtest.h>
 
@@ -29,20 +29,23 @@ void fill_particle(ParticleArrays& p, std::size_t i, double x, double y, double 
   p.sound_speed[i] = kSteel.initial_sound_speed();
 }
 
-// Neighbours of every real entry, in particle terms.
+// Neighbours of every real entry, in particle terms. Only active entries
+// have lists; a bound particle's partners are the active lists that hold
+// it: active a finding the image M(b) of bound b is b's pair with M(a).
 std::vector<std::set<Partner>> lists_of(const SphSystem& system) {
   std::vector<std::set<Partner>> out(system.particles().size());
   const SphEntries& e = system.entries();
   const NeighbourLists& lists = system.neighbour_lists();
   for (std::size_t i = 0; i < e.size(); ++i) {
-    if (!e.real[i]) {
-      EXPECT_EQ(lists.begin(i), lists.end(i)) << "mirror images get no list";
+    if (!e.real[i] || e.bound[i]) {
+      EXPECT_EQ(lists.begin(i), lists.end(i)) << "only active entries get a list";
       continue;
     }
     for (int k = lists.begin(i); k < lists.end(i); ++k) {
       const int j = lists.neighbours[k];
       const bool inserted = out[e.source[i]].insert({e.source[j], e.mirror[j]}).second;
       EXPECT_TRUE(inserted) << "duplicate neighbour";
+      if (e.bound[j]) EXPECT_TRUE(out[e.source[j]].insert({e.source[i], e.mirror[j]}).second) << "duplicate pair";
     }
   }
   return out;
