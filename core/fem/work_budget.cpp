@@ -2,6 +2,8 @@
 
 #include <omp.h>
 
+#include "base/reductions.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -50,27 +52,43 @@ StepFailure TargetWorkBudget::after_positions(State& state) {
   const ElementArrays& el = domain.elements;
   const NodeArrays& nd = domain.nodes;
   const double nose = nose_z(domain), reach = radius_ * radius_;
-  WorkShare* shares[4] = {&work_.hourglass, &work_.viscous, &work_.deviatoric, &work_.volumetric};
-  for (std::size_t e = first_element_; e < last_element_; ++e) {
-    double* booked = &booked_[4 * (e - first_element_)];
-    const double now[4] = {el.hourglass_energy[e], el.viscous_work[e], el.deviatoric_work[e], el.volumetric_work[e]};
-    if (now[0] == booked[0] && now[1] == booked[1] && now[2] == booked[2] && now[3] == booked[3]) continue;
-    double cx = 0.0, cy = 0.0, cz = 0.0;
-    for (int i = 0; i < 8; ++i) {
-      const int n = el.connectivity[8 * e + i];
-      cx += nd.x[n];
-      cy += nd.y[n];
-      cz += nd.z[n];
-    }
-    cx /= 8.0;
-    cy /= 8.0;
-    cz = cz / 8.0 - nose;
-    const bool near = cx * cx + cy * cy + cz * cz < reach;
-    for (int k = 0; k < 4; ++k) {
-      (near ? shares[k]->near : shares[k]->far) += now[k] - booked[k];
-      booked[k] = now[k];
+  const std::size_t count = last_element_ - first_element_;
+  const std::size_t blocks = (count + kSumBlock - 1) / kSumBlock;
+  partials_.resize(blocks);
+  const long block_count = static_cast<long>(blocks);
+#pragma omp parallel for schedule(static) if (block_count > 1)
+  for (long b = 0; b < block_count; ++b) {
+    std::array<double, 8>& sum = partials_[static_cast<std::size_t>(b)];
+    sum.fill(0.0);
+    const std::size_t from = first_element_ + static_cast<std::size_t>(b) * kSumBlock;
+    const std::size_t to = std::min(last_element_, from + kSumBlock);
+    for (std::size_t e = from; e < to; ++e) {
+      double* booked = &booked_[4 * (e - first_element_)];
+      const double now[4] = {el.hourglass_energy[e], el.viscous_work[e], el.deviatoric_work[e], el.volumetric_work[e]};
+      if (now[0] == booked[0] && now[1] == booked[1] && now[2] == booked[2] && now[3] == booked[3]) continue;
+      double cx = 0.0, cy = 0.0, cz = 0.0;
+      for (int i = 0; i < 8; ++i) {
+        const int n = el.connectivity[8 * e + i];
+        cx += nd.x[n];
+        cy += nd.y[n];
+        cz += nd.z[n];
+      }
+      cx /= 8.0;
+      cy /= 8.0;
+      cz = cz / 8.0 - nose;
+      const int side = cx * cx + cy * cy + cz * cz < reach ? 0 : 4;
+      for (int k = 0; k < 4; ++k) {
+        sum[static_cast<std::size_t>(side + k)] += now[k] - booked[k];
+        booked[k] = now[k];
+      }
     }
   }
+  WorkShare* shares[4] = {&work_.hourglass, &work_.viscous, &work_.deviatoric, &work_.volumetric};
+  for (const std::array<double, 8>& sum : partials_)
+    for (int k = 0; k < 4; ++k) {
+      shares[k]->near += sum[static_cast<std::size_t>(k)];
+      shares[k]->far += sum[static_cast<std::size_t>(4 + k)];
+    }
   time_ += omp_get_wtime() - start;
   return {};
 }

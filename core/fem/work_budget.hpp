@@ -6,8 +6,11 @@
 // totals when the element's centroid lies within one projectile diameter of
 // the nose point, and to the "far" totals otherwise. The nose point is the
 // projectile's leading point on the shot axis x = y = 0 (its lowest z).
-// The loop is serial: a few loads per element, ~1% of the element pass, and
-// the same sums on any thread count. Only penetration scenes build it.
+// The loop runs over fixed blocks of elements in parallel, and the blocks'
+// sums are added in block order: the same sums on any thread count. (Serial,
+// it was 1.3% of the default shot's samples with the other thread waiting.)
+// Only penetration scenes build it.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -44,6 +47,9 @@ class TargetWorkBudget final : public Package {
   double radius_ = 0.0;
   // Per target element, 4 each: the works already binned.
   std::vector<double> booked_;
+  // Per block of kSumBlock elements: the increments, near then far, in the
+  // order hourglass, viscous, deviatoric, volumetric.
+  std::vector<std::array<double, 8>> partials_;
   TargetWork work_;
   double time_ = 0.0;
 };
