@@ -9,7 +9,8 @@
 // gives the images no list uses, the largest smoothing lengths, and the
 // step the elements and the particles would each allow; the last line says
 // in how many cycles particles were activated (a neighbour list kept over
-// several cycles, a Verlet list, would have to take them in).
+// several cycles, a Verlet list, would have to take them in), and the
+// active and bound participants' particle-steps over the run.
 //
 //   build/bin/sph_entries [SPEC_JSON] [EVERY_CYCLES]
 //   build/bin/sph_entries '{"penetration": {}, "numerics": {"threads": 2}}' 100
@@ -95,8 +96,11 @@ int main(int argc, char** argv) {
     }
     long cycles_with_particles = 0, cycles_activating = 0;
     std::size_t active_before = 0;
+    double active_steps = 0.0, participant_steps = 0.0;  // over the run
     while (simulation.step()) {
       const std::size_t active = model.packages.sph->system().active_count();
+      active_steps += static_cast<double>(active);
+      participant_steps += static_cast<double>(model.packages.sph->system().bound_participants().size());
       if (active_before > 0) {
         ++cycles_with_particles;
         cycles_activating += active > active_before ? 1 : 0;
@@ -107,6 +111,12 @@ int main(int argc, char** argv) {
     print_counts(simulation.cycle(), model);
     std::printf("cycles with active particles %ld, of them activating more %ld\n", cycles_with_particles,
                 cycles_activating);
+    // What grind_time_particle divides by (active particle-steps), and the
+    // bound participants' steps beside them: the SPH time per step of every
+    // particle the sums touch is grind_time_particle × active / (active +
+    // bound).
+    std::printf("particle steps: active %.0f, bound participants %.0f (%.2f per active)\n", active_steps,
+                participant_steps, active_steps > 0.0 ? participant_steps / active_steps : 0.0);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "sph_entries: %s\n", error.what());
     return 2;
