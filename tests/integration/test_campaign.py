@@ -137,9 +137,10 @@ def test_a_daemon_away_past_the_reattach_timeout_has_its_point_run_elsewhere_onc
     first, second = daemons(workers=1), daemons(workers=1)
     # The returned daemon runs its copy from the start at once; the copy must
     # outlast the campaign's reconnect (at most about 1.2 s of backoff) and a
-    # poll (0.5 s) for the cancel to find it running, hence about 4 s a run
-    # rather than long()'s 1.5 s.
-    slow = rigid_wall(length=1.0, element_size=0.002, end_time=8e-4)
+    # poll (0.5 s) for the cancel to find it running. At 2 mm elements a run
+    # took 1.8 s in a fast hour of these machines and the copy finished before
+    # the cancel (session 22), so 1.5 mm: about 3× that, 6 s a run.
+    slow = rigid_wall(length=1.0, element_size=0.0015, end_time=8e-4)
     study = write_study(tmp_path / "s.json", "moved", slow, sweep={"rigidWall.impactVelocity": [60, 70]})
     out = tmp_path / "out"
     command = [bin_path("crater"), "campaign", "run", str(study), "--out", str(out), "--server", first.address,
