@@ -7,7 +7,8 @@ Richardson-extrapolated depth, over the wall time of each run, per impact veloci
 Reads the finished points of one or more campaign directories (a study that sweeps
 numerics.elementSize, e.g. tests/benchmark/studies/work-precision.json), groups them by velocity
 and mode, and writes OUT/work-precision.md (the table) and OUT/work-precision.png (error against
-wall time, both on log axes).
+wall time, both on log axes; a group without an extrapolated depth is drawn dashed, with its lower
+bounds against the finest run).
 
 The extrapolation fits d(h) = d0 + C h^p through the three finest sizes of a group (any ratios).
 It is only meaningful in the asymptotic range: the observed order p is printed, and a group whose
@@ -127,14 +128,23 @@ def plot(groups, path):
     figure, axes = plt.subplots(figsize=(7, 5))
     for (velocity, mode), group in groups.items():
         d0 = extrapolate(group)[0]
-        if d0 is None:
+        label = f"{velocity:.0f} m/s {mode}"
+        if d0 is not None:
+            errors = [max(abs(run["depth"] - d0) / d0, 1e-4) for run in group]
+            axes.plot([run["wall"] for run in group], errors, "o-", label=label)
             continue
-        errors = [max(abs(run["depth"] - d0) / d0, 1e-4) for run in group]
-        axes.plot([run["wall"] for run in group], errors, "o-", label=f"{velocity:.0f} m/s {mode}")
+        # No extrapolation: the table's lower bounds against the finest run, dashed and hollow;
+        # the finest run itself (zero by construction) is left out.
+        finest = group[-1]["depth"]
+        coarser = group[:-1]
+        if coarser:
+            errors = [max(abs(run["depth"] - finest) / finest, 1e-4) for run in coarser]
+            axes.plot([run["wall"] for run in coarser], errors, "o--", mfc="none",
+                      label=f"{label} (lower bound, against the finest run)")
     axes.set_xscale("log")
     axes.set_yscale("log")
     axes.set_xlabel("wall time (s)")
-    axes.set_ylabel("|depth − extrapolated| / extrapolated")
+    axes.set_ylabel("relative depth error (extrapolated, or ≥ against the finest run)")
     axes.grid(True, which="both", alpha=0.3)
     if axes.lines:
         axes.legend(fontsize=8)
