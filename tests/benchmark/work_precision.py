@@ -129,18 +129,16 @@ def plot(groups, path):
     for (velocity, mode), group in groups.items():
         d0 = extrapolate(group)[0]
         label = f"{velocity:.0f} m/s {mode}"
-        if d0 is not None:
-            errors = [max(abs(run["depth"] - d0) / d0, 1e-4) for run in group]
-            axes.plot([run["wall"] for run in group], errors, "o-", label=label)
+        # Without an extrapolation, the table's lower bounds against the finest run, dashed and
+        # hollow; the finest run itself (zero by construction) is left out.
+        bound = d0 is None
+        reference = group[-1]["depth"] if bound else d0
+        runs = group[:-1] if bound else group
+        if not runs:
             continue
-        # No extrapolation: the table's lower bounds against the finest run, dashed and hollow;
-        # the finest run itself (zero by construction) is left out.
-        finest = group[-1]["depth"]
-        coarser = group[:-1]
-        if coarser:
-            errors = [max(abs(run["depth"] - finest) / finest, 1e-4) for run in coarser]
-            axes.plot([run["wall"] for run in coarser], errors, "o--", mfc="none",
-                      label=f"{label} (lower bound, against the finest run)")
+        errors = [max(abs(run["depth"] - reference) / reference, 1e-4) for run in runs]
+        axes.plot([run["wall"] for run in runs], errors, "o--" if bound else "o-", mfc="none" if bound else None,
+                  label=label + (" (lower bound, against the finest run)" if bound else ""))
     axes.set_xscale("log")
     axes.set_yscale("log")
     axes.set_xlabel("wall time (s)")
